@@ -1,7 +1,5 @@
 //! fmuResourceLocation: file URIs (RFC 8089) to paths.
 
-use std::ffi::OsString;
-use std::os::unix::ffi::OsStringExt;
 use std::path::PathBuf;
 
 fn hex(b: u8) -> Option<u8> {
@@ -32,6 +30,8 @@ pub enum UriError {
     BadEscape { uri: String, at: usize },
     #[error("'{0}' decodes to a path with a NUL byte")]
     Nul(String),
+    #[error("'{0}' decodes to a path that is not UTF-8 (Windows paths are Unicode)")]
+    NotUtf8(String),
 }
 
 /// Decodes `file:///abs/path`, `file:/abs/path` or `file://localhost/abs/path`,
@@ -79,7 +79,30 @@ pub fn file_uri_to_path(uri: &str) -> Result<PathBuf, UriError> {
     if out.contains(&0) {
         return Err(UriError::Nul(own()));
     }
-    Ok(PathBuf::from(OsString::from_vec(out)))
+    decoded_path(out).ok_or_else(|| UriError::NotUtf8(own()))
+}
+
+/// The decoded bytes as a path: on Unix the bytes themselves.
+#[cfg(unix)]
+fn decoded_path(bytes: Vec<u8>) -> Option<PathBuf> {
+    use std::os::unix::ffi::OsStringExt;
+    Some(PathBuf::from(std::ffi::OsString::from_vec(bytes)))
+}
+
+/// The decoded bytes as a path: on Windows UTF-8 text, with the drive
+/// letter's leading slash dropped (`/C:/x` is `C:/x`, RFC 8089 E.2).
+#[cfg(not(unix))]
+fn decoded_path(bytes: Vec<u8>) -> Option<PathBuf> {
+    String::from_utf8(bytes).ok().map(|s| PathBuf::from(drive_path(&s)))
+}
+
+/// `/C:/x` -> `C:/x`; any other path unchanged.
+#[cfg(any(not(unix), test))]
+fn drive_path(s: &str) -> &str {
+    match s.as_bytes() {
+        [b'/', d, b':', ..] if d.is_ascii_alphabetic() => &s[1..],
+        _ => s,
+    }
 }
 
 #[cfg(test)]
@@ -98,5 +121,13 @@ mod tests {
         assert!(file_uri_to_path("file:relative/path").is_err());
         assert!(file_uri_to_path("/tmp/no/scheme").is_err());
         assert!(file_uri_to_path("file:///tmp/%00").is_err());
+    }
+
+    #[test]
+    fn windows_drive_letters_lose_the_leading_slash() {
+        assert_eq!(drive_path("/C:/Program Files/fmu/resources"), "C:/Program Files/fmu/resources");
+        assert_eq!(drive_path("/z:/x"), "z:/x");
+        assert_eq!(drive_path("/tmp/C:/x"), "/tmp/C:/x");
+        assert_eq!(drive_path("/1:/x"), "/1:/x");
     }
 }
