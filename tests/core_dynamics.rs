@@ -1,6 +1,9 @@
 //! Equations of motion and integrator: statics, energy balance of friction,
 //! RK4 order, steady running, contact loss, stability limit.
 
+// Independent reference values from the platform's libm (these tests run on
+// linux64); the model itself takes its functions from core::math.
+#![allow(clippy::disallowed_methods)]
 // The tests change parameters one at a time from the defaults, as a user would.
 #![allow(clippy::field_reassign_with_default)]
 

@@ -1,6 +1,9 @@
 //! Geometry and mesh stiffness of the paper's pair against hand calculations
 //! and ISO 6336-1.
 
+// Independent reference values from the platform's libm (these tests run on
+// linux64); the model itself takes its functions from core::math.
+#![allow(clippy::disallowed_methods)]
 // The tests change parameters one at a time from the defaults, as a user would.
 #![allow(clippy::field_reassign_with_default)]
 

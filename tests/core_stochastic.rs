@@ -5,6 +5,7 @@
 
 use gearpair::core::excitation::{gaussian, Source};
 use gearpair::core::integrator::balanced_load_torque;
+use gearpair::core::math;
 use gearpair::core::*;
 
 /// The seed of these tests (the default).
@@ -72,7 +73,7 @@ fn the_random_te_output_has_sigma_e_at_the_sample_instants() {
         let t = i as f64 * p.noise_dt;
         s.advance_to(t).unwrap();
         let o = s.outputs();
-        let harmonic = p.te_amplitude * (33.0 * o.pinion.theta + p.te_phase).sin();
+        let harmonic = p.te_amplitude * math::sin(33.0 * o.pinion.theta + p.te_phase);
         let xi = o.mesh.te - p.te_mean - harmonic;
         let expected = p.te_sigma * gaussian(SEED, Source::Te, (t / p.noise_dt).floor() as i64);
         let next = p.te_sigma * gaussian(SEED, Source::Te, (t / p.noise_dt).floor() as i64 + 1);
@@ -221,7 +222,7 @@ fn random_contact_position_is_the_random_te_on_the_line_of_action() {
     for i in 1..=500 {
         s.advance_to(i as f64 * 3.1e-5).unwrap();
         let o = s.outputs();
-        let harmonic = p.te_mean + p.te_amplitude * (33.0 * o.pinion.theta + p.te_phase).sin();
+        let harmonic = p.te_mean + p.te_amplitude * math::sin(33.0 * o.pinion.theta + p.te_phase);
         let xi_e = o.mesh.te - harmonic;
         let c = g.contacts(o.pinion.theta);
         let s_nominal = c.pairs[..c.n]
@@ -240,4 +241,29 @@ fn random_contact_position_is_the_random_te_on_the_line_of_action() {
     let o = s.outputs();
     let c = g.contacts(o.pinion.theta);
     assert!(c.pairs[..c.n].iter().any(|pc| g.s_from_t1(pc.s_t1) == o.mesh.s));
+}
+
+/// The core's ziggurat is rand_distr 0.6's StandardNormal but for where exp
+/// and ln come from (the libm crate, not glibc): over a million deviates of
+/// the sources' generator, tail and wedges included, every deviate is within
+/// 1 ulp of rand_distr's on linux64, and all but a few are bitwise equal
+/// (those of the tail, through ln; docs/fmi.md, Platforms).
+#[test]
+fn the_core_normal_is_rand_distr_standard_normal_within_one_ulp() {
+    use rand::SeedableRng;
+    use rand_distr::Distribution;
+    let (mut ours, mut theirs) =
+        (rand::rngs::Xoshiro256PlusPlus::seed_from_u64(0x5eed), rand::rngs::Xoshiro256PlusPlus::seed_from_u64(0x5eed));
+    let (mut tail, mut differ) = (0, 0);
+    for n in 0..1_000_000 {
+        let a = gearpair::core::normal::standard_normal(&mut ours);
+        let b: f64 = rand_distr::StandardNormal.sample(&mut theirs);
+        assert!(a.to_bits().abs_diff(b.to_bits()) <= 1, "deviate {n}: {a} vs {b}");
+        differ += (a != b) as u32;
+        tail += (a.abs() > 3.654) as u32;
+    }
+    // The tail beyond R = 3.654 is 2.6e-4 of the mass: about 260 deviates.
+    assert!((150..400).contains(&tail), "{tail} tail deviates");
+    assert!(differ <= 20, "{differ} deviates differ in the last bit");
+    eprintln!("{differ} of 1e6 deviates differ from rand_distr's by 1 ulp ({tail} in the tail)");
 }

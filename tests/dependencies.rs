@@ -8,7 +8,7 @@ use std::process::Command;
 const FORBIDDEN: [&str; 9] = ["clap", "plotters", "rayon", "indicatif", "toml", "zip", "serde_json", "pyo3", "numpy"];
 
 /// What the FMU may use at run time (and what those pull in).
-const DIRECT: [&str; 5] = ["nalgebra", "rand", "rand_distr", "quick-xml", "thiserror"];
+const DIRECT: [&str; 5] = ["nalgebra", "rand", "libm", "quick-xml", "thiserror"];
 
 #[test]
 fn the_fmu_library_depends_on_no_study_crate() {

@@ -2,6 +2,10 @@
 //! with the core's native run, communication-step independence, input ramps
 //! and the speed-driven mode.
 
+// Independent reference values from the platform's libm (these tests run on
+// linux64); the model itself takes its functions from core::math.
+#![allow(clippy::disallowed_methods)]
+
 mod common;
 use common::*;
 use gearpair::core::registry::{of, Access, Causality, Key, Kind};

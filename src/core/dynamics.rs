@@ -26,6 +26,7 @@
 use super::error::ParamError;
 use super::excitation::{sin_cos_turns, NoiseCache, Realisation, SamplePos, Source};
 use super::geometry::{floor_split, Geometry, MAX_PAIRS};
+use super::math;
 use super::params::{DriveMode, FrictionDirection, Params};
 use super::stiffness::{mean_mesh_stiffness, PairTable};
 
@@ -190,7 +191,7 @@ impl Model {
         let m_e = ip * ig / (ip * r_bg * r_bg + ig * r_bp * r_bp);
         let c_m = 2.0 * p.zeta_mesh * (k_mean * m_e).sqrt();
         let cb = |k: f64, m: f64| 2.0 * p.zeta_bearing * (k * m).sqrt();
-        let (sa, ca) = geo.alpha_w.sin_cos();
+        let (sa, ca) = math::sin_cos(geo.alpha_w);
         Ok(Model {
             params: p.clone(),
             k_pair,
@@ -211,8 +212,8 @@ impl Model {
             },
             r_bp,
             r_bg,
-            arm_p0: r_bp * geo.alpha_w.tan(),
-            arm_g0: r_bg * geo.alpha_w.tan(),
+            arm_p0: r_bp * math::tan(geo.alpha_w),
+            arm_g0: r_bg * math::tan(geo.alpha_w),
             inv_mp: 1.0 / p.pinion.mass,
             inv_mg: 1.0 / p.gear.mass,
             inv_ip: 1.0 / ip,
@@ -494,6 +495,6 @@ impl Model {
     /// Time for the start-up transient to decay to 1e-3 of its initial
     /// amplitude, ln(1000) / (slowest decay rate) [s].
     pub fn settling_time(&self) -> f64 {
-        (1000.0f64).ln() / self.slowest_decay().0
+        math::ln(1000.0) / self.slowest_decay().0
     }
 }

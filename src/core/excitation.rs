@@ -6,15 +6,16 @@
 //! its 0.15 ms step and made continuous so that RK4 sees a smooth input). The
 //! sample g_i comes from a Xoshiro256++ generator (a portable generator of
 //! `rand`) seeded with a SplitMix64 hash of (seed, source, i), turned into a
-//! standard normal by `rand_distr::StandardNormal`. Nothing depends on the
+//! standard normal by the ziggurat of [`super::normal`] (rand_distr's, with
+//! exp and ln from one implementation on every platform). Nothing depends on the
 //! order in which samples are asked for, so results do not depend on the
 //! communication step, on saving and restoring the state, or on threads.
 
 use super::geometry::floor_split;
+use super::normal::standard_normal;
 use super::params::Params;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::SeedableRng;
-use rand_distr::{Distribution, StandardNormal};
 
 /// The random sources; the number enters the hash.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -44,7 +45,7 @@ fn mix(mut z: u64) -> u64 {
 pub fn gaussian(seed: u32, source: Source, index: i64) -> f64 {
     let h = mix(mix(mix(seed as u64 ^ 0x9e37_79b9_7f4a_7c15) ^ source as u64) ^ index as u64);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(h);
-    StandardNormal.sample(&mut rng)
+    standard_normal(&mut rng)
 }
 
 /// Linear interpolation between the samples of one process around the last
@@ -194,6 +195,8 @@ impl Realisation {
 
 #[cfg(test)]
 mod tests {
+    // The reference is the platform's libm (glibc on linux64).
+    #![allow(clippy::disallowed_methods)]
     use super::sin_cos_turns;
 
     /// Distance in units in the last place.

@@ -11,6 +11,7 @@
 //! Geometry and Applied Theory*, ch. 10 (contact ratio, path of contact).
 
 use super::error::ParamError;
+use super::math::{acos, cbrt, cos, sin, tan};
 use super::params::Params;
 use std::f64::consts::PI;
 
@@ -19,7 +20,7 @@ pub const MAX_PAIRS: usize = 3;
 
 /// Involute function inv(a) = tan(a) - a.
 pub fn inv(a: f64) -> f64 {
-    a.tan() - a
+    tan(a) - a
 }
 
 /// floor(x) as (f64, i64) without a libm call (the x86-64 baseline has no
@@ -42,10 +43,10 @@ pub fn floor_split(x: f64) -> (f64, i64) {
 /// Inverse of the involute function by Newton's method (|error| < 1e-15 rad).
 pub fn inv_inverse(y: f64) -> f64 {
     // Cheng's starting value is overkill here: pressure angles lie in 5..45 deg.
-    let mut a = (3.0 * y).cbrt();
+    let mut a = cbrt(3.0 * y);
     for _ in 0..50 {
         let f = inv(a) - y;
-        let df = a.tan().powi(2); // d/da (tan a - a) = tan^2 a
+        let df = tan(a).powi(2); // d/da (tan a - a) = tan^2 a
         let step = f / df;
         a -= step;
         if step.abs() < 1e-16 {
@@ -135,14 +136,14 @@ impl Wheel {
             z,
             x,
             r,
-            r_b: r * p.alpha0.cos(),
+            r_b: r * cos(p.alpha0),
             r_a: r + m * (p.h_a + x),
             r_f: r - m * (p.h_f - x),
-            alpha2: PI / (2.0 * zf) + inv(p.alpha0) + 2.0 * x * p.alpha0.tan() / zf,
+            alpha2: PI / (2.0 * zf) + inv(p.alpha0) + 2.0 * x * tan(p.alpha0) / zf,
             // Sainsot, Velex & Duverger (2004), from the generating rack with
             // addendum h_fP = h_f* m and tip radius rho_fP = rho* m; a profile
             // shift x widens the root by 2 x tan(alpha0) (in units of m).
-            theta_f: (PI / 2.0 + 2.0 * (p.h_f - p.rho_f) * p.alpha0.tan() + 2.0 * p.rho_f / p.alpha0.cos() + 2.0 * x * p.alpha0.tan()) / zf,
+            theta_f: (PI / 2.0 + 2.0 * (p.h_f - p.rho_f) * tan(p.alpha0) + 2.0 * p.rho_f / cos(p.alpha0) + 2.0 * x * tan(p.alpha0)) / zf,
         }
     }
 }
@@ -156,10 +157,10 @@ impl Geometry {
         let gear = Wheel::new(p, p.gear.z, p.gear.x_shift);
         let (zp, zg) = (pin.z as f64, gear.z as f64);
         // Working pressure angle: inv(alpha_w) = inv(alpha0) + 2 tan(alpha0) (x_p + x_g)/(z_p + z_g).
-        let alpha_w = inv_inverse(inv(p.alpha0) + 2.0 * p.alpha0.tan() * (pin.x + gear.x) / (zp + zg));
-        let a_w = (pin.r + gear.r) * p.alpha0.cos() / alpha_w.cos();
-        let l_t1t2 = a_w * alpha_w.sin();
-        let p_b = PI * p.module * p.alpha0.cos();
+        let alpha_w = inv_inverse(inv(p.alpha0) + 2.0 * tan(p.alpha0) * (pin.x + gear.x) / (zp + zg));
+        let a_w = (pin.r + gear.r) * cos(p.alpha0) / cos(alpha_w);
+        let l_t1t2 = a_w * sin(alpha_w);
+        let p_b = PI * p.module * cos(p.alpha0);
         let s_t1_end = (pin.r_a.powi(2) - pin.r_b.powi(2)).sqrt();
         let s_t1_start = l_t1t2 - (gear.r_a.powi(2) - gear.r_b.powi(2)).sqrt();
         if s_t1_start <= 0.0 || s_t1_end >= l_t1t2 {
@@ -173,7 +174,7 @@ impl Geometry {
         for (w, name) in [(&pin, "pinion"), (&gear, "gear")] {
             // The active profile must lie on the involute, above the base circle
             // and inside the tooth (pointed teeth have a negative tip thickness).
-            let alpha_a = (w.r_b / w.r_a).acos();
+            let alpha_a = acos(w.r_b / w.r_a);
             let half_tip = w.alpha2 - inv(alpha_a);
             if half_tip <= 0.0 {
                 return Err(ParamError::PointedTeeth { wheel: name, tip: 2.0 * half_tip * w.r_a });
@@ -191,7 +192,7 @@ impl Geometry {
             a_w,
             p_b,
             l_t1t2,
-            s_t1_pitch: pin.r_b * alpha_w.tan(),
+            s_t1_pitch: pin.r_b * tan(alpha_w),
             s_t1_start,
             s_t1_end,
             g_alpha,

@@ -7,6 +7,8 @@ pub mod error;
 pub mod excitation;
 pub mod geometry;
 pub mod integrator;
+pub mod math;
+pub mod normal;
 pub mod params;
 pub mod registry;
 pub mod stiffness;

@@ -14,6 +14,7 @@
 //! The mesh stiffness is the sum of k_i over the pairs in contact.
 
 use super::geometry::{Geometry, Wheel};
+use super::math::{asin, cos, sin, tan};
 use super::params::{Params, StiffnessModel};
 
 /// Number of points of the stiffness table over the path of contact.
@@ -49,7 +50,7 @@ fn gauss_legendre<const N: usize>() -> ([f64; N], [f64; N]) {
     let mut w = [0.0; N];
     let n = N as f64;
     for i in 0..N {
-        let mut t = (std::f64::consts::PI * (i as f64 + 0.75) / (n + 0.5)).cos();
+        let mut t = cos(std::f64::consts::PI * (i as f64 + 0.75) / (n + 0.5));
         let mut dp = 0.0;
         for _ in 0..100 {
             let (mut p0, mut p1) = (1.0, t);
@@ -109,7 +110,7 @@ fn sainsot_coef(c: &[f64; 6], h_f: f64, theta_f: f64) -> f64 {
 pub fn tooth_compliance(q: &Quadrature, w: &Wheel, alpha1: f64, e: f64, nu: f64, b: f64, r_hub: f64) -> ToothCompliance {
     let (xg, wg) = (&q.x, &q.w);
     let a2 = w.alpha2;
-    let (c1, s1) = (alpha1.cos(), alpha1.sin());
+    let (c1, s1) = (cos(alpha1), sin(alpha1));
     // Integration from -alpha1 to alpha2; if the root circle lies above the
     // base circle the tooth is cut at the root: alpha_5 = alpha2 - sqrt((r_f/r_b)^2 - 1)
     // is the roll parameter where the involute reaches the root (see docs/model.md).
@@ -119,7 +120,7 @@ pub fn tooth_compliance(q: &Quadrature, w: &Wheel, alpha1: f64, e: f64, nu: f64,
     let (mut ib, mut is, mut ia) = (0.0, 0.0, 0.0);
     for i in 0..NG {
         let a = mid + half * xg[i];
-        let (ca, sa) = (a.cos(), a.sin());
+        let (ca, sa) = (cos(a), sin(a));
         let d = a2 - a;
         let hx = sa + d * ca; // h_x / r_b
         let dx = d * ca; // dx / (r_b d alpha)
@@ -131,10 +132,10 @@ pub fn tooth_compliance(q: &Quadrature, w: &Wheel, alpha1: f64, e: f64, nu: f64,
     let (mut bending, mut shear, mut axial) = (ib * half, is * half, ia * half);
     if w.r_f < w.r_b {
         // Chen & Shao (2011): straight segment from the base to the root circle.
-        let alpha3 = (w.r_b * a2.sin() / w.r_f).asin();
-        let d1 = w.r_b * a2.cos() - w.r_f * alpha3.cos();
-        let s2 = a2.sin();
-        bending += ((1.0 - (w.r_f / w.r_b) * c1 * alpha3.cos()).powi(3) - (1.0 - c1 * a2.cos()).powi(3)) / (2.0 * e * b * c1 * s2.powi(3));
+        let alpha3 = asin(w.r_b * sin(a2) / w.r_f);
+        let d1 = w.r_b * cos(a2) - w.r_f * cos(alpha3);
+        let s2 = sin(a2);
+        bending += ((1.0 - (w.r_f / w.r_b) * c1 * cos(alpha3)).powi(3) - (1.0 - c1 * cos(a2)).powi(3)) / (2.0 * e * b * c1 * s2.powi(3));
         shear += 1.2 * (1.0 + nu) * c1 * c1 * d1 / (e * b * w.r_b * s2);
         axial += s1 * s1 * d1 / (2.0 * e * b * w.r_b * s2);
     }
@@ -144,7 +145,7 @@ pub fn tooth_compliance(q: &Quadrature, w: &Wheel, alpha1: f64, e: f64, nu: f64,
     let s_f = 2.0 * w.r_f * theta_f;
     let u_f = w.r_b / c1 - w.r_f;
     let [l, m, p, q] = SAINSOT.map(|c| sainsot_coef(&c, h_f, theta_f));
-    let fillet = c1 * c1 / (e * b) * (l * (u_f / s_f).powi(2) + m * (u_f / s_f) + p * (1.0 + q * alpha1.tan().powi(2)));
+    let fillet = c1 * c1 / (e * b) * (l * (u_f / s_f).powi(2) + m * (u_f / s_f) + p * (1.0 + q * tan(alpha1).powi(2)));
     ToothCompliance { bending, shear, axial, fillet }
 }
 
