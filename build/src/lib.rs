@@ -1,12 +1,14 @@
-//! Packaging of the two FMUs from one library: GearPair.fmu (FMI 2.0,
-//! binaries/linux64/GearPair.so) and GearPair-fmi3.fmu (FMI 3.0,
-//! binaries/x86_64-linux/GearPair.so), each with its modelDescription.xml
-//! (generated from the same registry) and documentation/ (index.html with
-//! the variable list and docs/model.md, and model.md itself). The library is
-//! the release cdylib of the root package `gearpair`, which exports both the
-//! fmi2* and the fmi3* functions. Also the generated copies checked in to
-//! the repository (modelDescription/, the README's variable list, the
-//! value-reference list).
+//! Packaging of the two FMUs from one library per platform: GearPair.fmu
+//! (FMI 2.0: binaries/linux64/GearPair.so, binaries/win64/GearPair.dll) and
+//! GearPair-fmi3.fmu (FMI 3.0: binaries/x86_64-linux/GearPair.so,
+//! binaries/x86_64-windows/GearPair.dll, binaries/aarch64-linux/GearPair.so),
+//! each with its modelDescription.xml (generated from the same registry) and
+//! documentation/ (index.html with the variable list and docs/model.md, and
+//! model.md itself). The library is the release cdylib of the root package
+//! `gearpair`, which exports both the fmi2* and the fmi3* functions; the
+//! platforms and their cross builds are in [`platform`]. Also the generated
+//! copies checked in to the repository (modelDescription/, the README's
+//! variable list, the value-reference list).
 //!
 //! Used by the `package-fmu` program (src/main.rs) and the `gearpair`
 //! command line. The zip crate lives here, not in the FMU's library.
@@ -14,6 +16,9 @@
 use gearpair::fmi::model_description::{model_description, XmlError, CHECKED_IN_PATH, MODEL_IDENTIFIER};
 use gearpair::fmi::model_description3::{model_description3, CHECKED_IN_PATH3};
 use gearpair::fmi::table::{markdown_table, table};
+pub mod platform;
+
+use platform::{cross_build_command, cross_library, Missing, Platform, Probe, PLATFORMS};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -42,6 +47,14 @@ pub enum PackageError {
     ValueReferenceChanged { name: String, published: u32, now: u32 },
     #[error("value_references.txt: line {line:?} is not 'name value-reference'")]
     ValueReferenceLine { line: String },
+    #[error("cannot run the {platform} build ({cargo}): {source}")]
+    CrossSpawn { platform: &'static str, cargo: String, source: std::io::Error },
+    #[error("the {platform} build failed ({status}): {command}")]
+    CrossFailed { platform: &'static str, status: std::process::ExitStatus, command: String },
+    #[error("every platform was asked for, and {}", .0.iter().map(|m| m.to_string()).collect::<Vec<_>>().join("; "))]
+    MissingPlatforms(Vec<Missing>),
+    #[error("this packager runs on none of the FMUs' platforms, so it has no native library to package")]
+    NoNativePlatform,
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> PackageError + '_ {
@@ -66,11 +79,27 @@ pub struct Options {
     pub library: Option<PathBuf>,
     /// The crate root: Cargo.toml, docs/, target/.
     pub root: PathBuf,
+    /// Which platforms besides the native one.
+    pub cross: Cross,
+}
+
+/// The platforms besides the native one that a packaging carries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cross {
+    /// Every one whose toolchain is present; the others are reported.
+    Available,
+    /// Every one: a missing toolchain is an error (CI).
+    All,
+    /// None (a test's quick package of one library).
+    None,
 }
 
 impl Options {
+    /// Defaults: build, every available platform (every platform when the
+    /// environment variable CI is `true`, so CI never ships a smaller FMU).
     pub fn new(out: &Path) -> Options {
-        Options { out: out.to_path_buf(), out3: None, build: true, library: None, root: crate_root() }
+        let cross = if std::env::var("CI").is_ok_and(|v| v == "true") { Cross::All } else { Cross::Available };
+        Options { out: out.to_path_buf(), out3: None, build: true, library: None, root: crate_root(), cross }
     }
 
     /// Where the FMI 3.0 FMU goes.
@@ -93,6 +122,10 @@ pub struct Packaged {
     pub fmi2: PathBuf,
     /// The FMI 3.0 FMU.
     pub fmi3: PathBuf,
+    /// The platforms they carry.
+    pub platforms: Vec<&'static str>,
+    /// The platforms left out, and why ([`Cross::Available`] only).
+    pub left_out: Vec<Missing>,
 }
 
 /// Builds the library in release mode and writes both FMUs: the FMI 2.0
@@ -102,11 +135,19 @@ pub fn build_fmu(out: &Path) -> Result<Packaged, PackageError> {
     package_fmu(&Options::new(out))
 }
 
-/// The release library: `$CARGO_TARGET_DIR` or `<root>/target`, then `release/libgearpair.so`.
-pub fn release_library(root: &Path) -> PathBuf {
+/// The target directory: `$CARGO_TARGET_DIR` or `<root>/target`.
+pub fn target_dir(root: &Path) -> PathBuf {
     let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
-    let target = if target.is_absolute() { target } else { root.join(target) };
-    target.join("release").join("libgearpair.so")
+    if target.is_absolute() {
+        target
+    } else {
+        root.join(target)
+    }
+}
+
+/// The native release library: the target directory's `release/libgearpair.so`.
+pub fn release_library(root: &Path) -> PathBuf {
+    target_dir(root).join("release").join("libgearpair.so")
 }
 
 /// Runs `cargo build --release -p gearpair --lib` in `root`.
@@ -163,19 +204,78 @@ pub fn documentation_html(model_md: Option<&str>, fmi: &str) -> String {
     h
 }
 
-/// The platform folders of the two FMUs: FMI 2.0's `linux64`, FMI 3.0's
-/// platform tuple `x86_64-linux`.
-pub const BINARIES: &str = "binaries/linux64";
-pub const BINARIES3: &str = "binaries/x86_64-linux";
+/// One platform's library, read.
+struct Binary {
+    platform: Platform,
+    bytes: Vec<u8>,
+}
 
-/// Writes both FMUs as `opts` say, from the one library. Returns the paths written.
-pub fn package_fmu(opts: &Options) -> Result<Packaged, PackageError> {
+/// The native library as `opts` say: given, built, or as it lies.
+fn native_binary(opts: &Options) -> Result<Binary, PackageError> {
+    let platform = Platform::native().ok_or(PackageError::NoNativePlatform)?;
     let lib = match &opts.library {
         Some(l) => l.clone(),
         None if opts.build => build_release_library(&opts.root)?,
         None => release_library(&opts.root),
     };
-    let so = fs::read(&lib).map_err(|source| PackageError::Library { path: lib.clone(), source })?;
+    let bytes = fs::read(&lib).map_err(|source| PackageError::Library { path: lib.clone(), source })?;
+    Ok(Binary { platform, bytes })
+}
+
+/// The cross-built library of `p`: built when `build`, else as it lies;
+/// `Ok(Err(..))` when its toolchain (or, unbuilt, its library) is missing.
+fn cross_binary(opts: &Options, p: &Platform) -> Result<Result<Binary, Missing>, PackageError> {
+    let target = target_dir(&opts.root);
+    let lib = cross_library(&target, p);
+    if opts.build {
+        let route = match Probe::system().route(p) {
+            Ok(r) => r,
+            Err(m) => return Ok(Err(m)),
+        };
+        let mut cmd = cross_build_command(&opts.root, &target, p, &route);
+        eprintln!("package-fmu: building {} ({}) with {:?}", p.name, p.triple, cmd.get_program());
+        let status = cmd.status().map_err(|source| PackageError::CrossSpawn {
+            platform: p.name,
+            cargo: cmd.get_program().to_string_lossy().into_owned(),
+            source,
+        })?;
+        if !status.success() {
+            return Err(PackageError::CrossFailed { platform: p.name, status, command: format!("{cmd:?}") });
+        }
+    }
+    match fs::read(&lib) {
+        Ok(bytes) => Ok(Ok(Binary { platform: *p, bytes })),
+        Err(e) if !opts.build => Ok(Err(Missing {
+            platform: p.name,
+            why: format!("no library at {} ({e}; --no-build builds nothing)", lib.display()),
+            install: "run package-fmu without --no-build".into(),
+        })),
+        Err(source) => Err(PackageError::Library { path: lib, source }),
+    }
+}
+
+/// Every platform's library as `opts` say, and the platforms left out.
+fn binaries(opts: &Options) -> Result<(Vec<Binary>, Vec<Missing>), PackageError> {
+    let mut found = vec![native_binary(opts)?];
+    let mut missing = Vec::new();
+    if opts.cross != Cross::None {
+        for p in PLATFORMS.iter().filter(|p| !p.is_native()) {
+            match cross_binary(opts, p)? {
+                Ok(b) => found.push(b),
+                Err(m) => missing.push(m),
+            }
+        }
+    }
+    if opts.cross == Cross::All && !missing.is_empty() {
+        return Err(PackageError::MissingPlatforms(missing));
+    }
+    Ok((found, missing))
+}
+
+/// Writes both FMUs as `opts` say, one library per platform. Returns the
+/// paths written, the platforms carried and those left out.
+pub fn package_fmu(opts: &Options) -> Result<Packaged, PackageError> {
+    let (bins, left_out) = binaries(opts)?;
     let md_path = opts.root.join("docs").join("model.md");
     let md = match fs::read_to_string(&md_path) {
         Ok(s) => Some(s),
@@ -183,19 +283,23 @@ pub fn package_fmu(opts: &Options) -> Result<Packaged, PackageError> {
         Err(e) => return Err(io(&md_path)(e)),
     };
     let fmi3 = opts.fmi3_out();
-    write_fmu(&opts.out, fmu_files(model_description()?, BINARIES, &so, md.as_deref(), "2.0"))?;
-    write_fmu(&fmi3, fmu_files(model_description3()?, BINARIES3, &so, md.as_deref(), "3.0"))?;
-    Ok(Packaged { fmi2: opts.out.clone(), fmi3 })
+    let libs2: Vec<(&str, &Binary)> = bins.iter().filter_map(|b| Some((b.platform.fmi2_dir?, b))).collect();
+    let libs3: Vec<(&str, &Binary)> = bins.iter().map(|b| (b.platform.fmi3_dir, b)).collect();
+    write_fmu(&opts.out, fmu_files(model_description()?, &libs2, md.as_deref(), "2.0"))?;
+    write_fmu(&fmi3, fmu_files(model_description3()?, &libs3, md.as_deref(), "3.0"))?;
+    let platforms = bins.iter().map(|b| b.platform.name).collect();
+    Ok(Packaged { fmi2: opts.out.clone(), fmi3, platforms, left_out })
 }
 
-/// The files of one FMU.
-fn fmu_files(xml: String, binaries: &str, so: &[u8], md: Option<&str>, fmi: &str) -> Vec<(String, Vec<u8>)> {
+/// The files of one FMU: its description, `binaries/<dir>/GearPair.<ext>`
+/// for each (folder, library), its documentation.
+fn fmu_files(xml: String, libs: &[(&str, &Binary)], md: Option<&str>, fmi: &str) -> Vec<(String, Vec<u8>)> {
     let html = documentation_html(md, fmi);
-    let mut files: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), xml.into_bytes()),
-        (format!("{binaries}/{MODEL_IDENTIFIER}.so"), so.to_vec()),
-        ("documentation/index.html".into(), html.into_bytes()),
-    ];
+    let mut files: Vec<(String, Vec<u8>)> = vec![("modelDescription.xml".into(), xml.into_bytes())];
+    for (dir, b) in libs {
+        files.push((format!("binaries/{dir}/{MODEL_IDENTIFIER}.{}", b.platform.ext), b.bytes.clone()));
+    }
+    files.push(("documentation/index.html".into(), html.into_bytes()));
     if let Some(md) = md {
         files.push(("documentation/model.md".into(), md.as_bytes().to_vec()));
     }

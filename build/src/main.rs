@@ -1,23 +1,30 @@
-//! package-fmu: builds the FMU's library in release mode and writes both
-//! FMUs of it, GearPair.fmu (FMI 2.0) and GearPair-fmi3.fmu (FMI 3.0).
+//! package-fmu: builds the FMU's library in release mode, natively and for
+//! every other platform whose toolchain is present (src/platform.rs), and
+//! writes both FMUs of it, GearPair.fmu (FMI 2.0) and GearPair-fmi3.fmu
+//! (FMI 3.0). A platform left out is named on stderr with the command that
+//! installs its toolchain; with --all-platforms (or CI=true) it is an error.
 //!
 //! ```text
 //! cargo run -p gearpair-build --bin package-fmu                         # GearPair.fmu and GearPair-fmi3.fmu at the workspace root
 //! cargo run -p gearpair-build --bin package-fmu -- --out /tmp/G.fmu    # elsewhere (/tmp/G.fmu, /tmp/G-fmi3.fmu)
 //! cargo run -p gearpair-build --bin package-fmu -- --out3 /tmp/G3.fmu  # the FMI 3.0 one elsewhere
-//! cargo run -p gearpair-build --bin package-fmu -- --no-build          # use target/release/libgearpair.so as it is
+//! cargo run -p gearpair-build --bin package-fmu -- --all-platforms     # every platform or an error (CI)
+//! cargo run -p gearpair-build --bin package-fmu -- --native-only       # linux64 alone
+//! cargo run -p gearpair-build --bin package-fmu -- --no-build          # use the libraries in target/ as they are
 //! cargo run -p gearpair-build --bin package-fmu -- --library L.so      # package another build of the library
 //! cargo run -p gearpair-build --bin package-fmu -- --write-model-description   # refresh modelDescription/modelDescription.xml and modelDescription-fmi3.xml
 //! cargo run -p gearpair-build --bin package-fmu -- --write-readme      # refresh the variable list in README.md
 //! cargo run -p gearpair-build --bin package-fmu -- --write-value-references   # record new variables' value references
 //! ```
 
-use gearpair_build::{crate_root, package_fmu, write_model_description, write_readme, write_value_references, Options, PackageError};
+use gearpair_build::{
+    crate_root, package_fmu, write_model_description, write_readme, write_value_references, Cross, Options, PackageError,
+};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str =
-    "usage: package-fmu [--out PATH] [--out3 PATH] [--no-build | --library LIB.so] | --write-model-description | --write-readme | --write-value-references";
+    "usage: package-fmu [--out PATH] [--out3 PATH] [--all-platforms | --native-only] [--no-build | --library LIB.so] | --write-model-description | --write-readme | --write-value-references";
 
 fn main() -> ExitCode {
     let mut opts = Options::new(&crate_root().join("GearPair.fmu"));
@@ -39,6 +46,8 @@ fn main() -> ExitCode {
                 }
             },
             "--no-build" => opts.build = false,
+            "--all-platforms" => opts.cross = Cross::All,
+            "--native-only" => opts.cross = Cross::None,
             "--library" => match args.next() {
                 Some(p) => opts.library = Some(PathBuf::from(p)),
                 None => {
@@ -59,7 +68,13 @@ fn main() -> ExitCode {
             }
         }
     }
-    report(package_fmu(&opts).map(|p| vec![p.fmi2, p.fmi3]))
+    report(package_fmu(&opts).map(|p| {
+        for m in &p.left_out {
+            eprintln!("package-fmu: left out {m}");
+        }
+        println!("platforms: {}", p.platforms.join(", "));
+        vec![p.fmi2, p.fmi3]
+    }))
 }
 
 fn report(r: Result<Vec<PathBuf>, PackageError>) -> ExitCode {

@@ -4,7 +4,7 @@
 
 use gearpair::fmi::model_description::model_description;
 use gearpair::fmi::model_description3::model_description3;
-use gearpair_build::{fmi3_path, package_fmu, Options, PackageError, Packaged};
+use gearpair_build::{fmi3_path, package_fmu, Cross, Options, PackageError, Packaged};
 use std::path::{Path, PathBuf};
 
 /// The FMU's cdylib of this test build (cargo builds it with the rlib the
@@ -43,9 +43,11 @@ fn packaged_fmus_hold_description_binary_and_documentation() {
     let out = dir.join("GearPair.fmu");
     let mut opts = Options::new(&out);
     opts.library = Some(library_path());
+    opts.cross = Cross::None;
     let fmi3 = dir.join("GearPair-fmi3.fmu");
     assert_eq!(fmi3_path(&out), fmi3);
-    assert_eq!(package_fmu(&opts).unwrap(), Packaged { fmi2: out.clone(), fmi3: fmi3.clone() });
+    let written = Packaged { fmi2: out.clone(), fmi3: fmi3.clone(), platforms: vec!["linux64"], left_out: vec![] };
+    assert_eq!(package_fmu(&opts).unwrap(), written);
     check_fmu(&out, model_description().unwrap(), "binaries/linux64/GearPair.so", "2.0");
     check_fmu(&fmi3, model_description3().unwrap(), "binaries/x86_64-linux/GearPair.so", "3.0");
     assert!(!dir.join("GearPair.fmu.part").exists() && !dir.join("GearPair-fmi3.fmu.part").exists());
@@ -53,6 +55,7 @@ fn packaged_fmus_hold_description_binary_and_documentation() {
     // A missing library is a clear error, and no FMU is left behind.
     let mut bad = Options::new(&dir.join("x.fmu"));
     bad.library = Some(dir.join("missing.so"));
+    bad.cross = Cross::None;
     let e = package_fmu(&bad).unwrap_err();
     assert!(matches!(e, PackageError::Library { .. }) && e.to_string().contains("cannot read the library"), "{e}");
     assert!(!dir.join("x.fmu").exists());

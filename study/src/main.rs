@@ -418,10 +418,14 @@ fn step(a: StepArgs) -> Result<(), CliError> {
 
 /// Builds the FMI 2.0 FMU at `out` and the FMI 3.0 one next to it
 /// (GearPair.fmu: GearPair-fmi3.fmu) through the packaging crate, which
-/// builds the release library first.
+/// builds the release library first, natively and for every platform whose
+/// toolchain is present; the others are named with how to install them.
 fn fmu(out: &Path) -> Result<(), CliError> {
     let written = gearpair_build::build_fmu(out).map_err(|source| CliError::Fmu { path: out.to_path_buf(), source })?;
-    eprintln!("wrote {} and {}", written.fmi2.display(), written.fmi3.display());
+    for m in &written.left_out {
+        eprintln!("left out {m}");
+    }
+    eprintln!("wrote {} and {} ({})", written.fmi2.display(), written.fmi3.display(), written.platforms.join(", "));
     Ok(())
 }
 
