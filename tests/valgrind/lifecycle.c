@@ -12,34 +12,8 @@
  * token) each cycle does the same through the fmi3 functions too, with an
  * intermediate-update callback that reads an output, sets an input and
  * requests an early return. Exits 1 when a call answers otherwise than
- * expected. */
-#include <dlfcn.h>
-#include <stdio.h>
-#include <stdlib.h>
-
-typedef void *Comp;
-typedef int (*Setup)(Comp, int, double, double, int, double);
-typedef int (*Plain)(Comp);
-typedef int (*DoStep)(Comp, double, double, int);
-typedef int (*GetState)(Comp, void **);
-typedef int (*Size)(Comp, void *, size_t *);
-/* fmi2SerializeFMUstate takes fmi2Byte (char), fmi3SerializeFMUState
- * fmi3Byte (uint8_t): both are byte pointers, of the same ABI. */
-typedef int (*Ser)(Comp, void *, void *, size_t);
-typedef int (*DeSer)(Comp, const void *, size_t, void **);
-typedef struct {
-    void *logger, *alloc, *free, *step_finished, *env;
-} Callbacks;
-typedef Comp (*Inst)(const char *, int, const char *, const char *, const Callbacks *, int, int);
-
-static void *sym(void *h, const char *name) {
-    void *p = dlsym(h, name);
-    if (!p) {
-        fprintf(stderr, "missing %s\n", name);
-        exit(2);
-    }
-    return p;
-}
+ * expected. The function types and the loader are tests/common/fmi_host.h's. */
+#include "../common/fmi_host.h"
 
 #define EXPECT(call, want)                                                      \
     do {                                                                        \
@@ -59,8 +33,9 @@ typedef struct {
 } States;
 
 /* The functions get, free, size, serialize and deserialize by their names. */
-static States states_of(void *h, const char *get, const char *free_, const char *size, const char *ser, const char *deser) {
-    States s = {(GetState)sym(h, get), (GetState)sym(h, free_), (Size)sym(h, size), (Ser)sym(h, ser), (DeSer)sym(h, deser)};
+static States states_of(FmiLib h, const char *get, const char *free_, const char *size, const char *ser, const char *deser) {
+    States s = {(GetState)fmi_sym(h, get), (GetState)fmi_sym(h, free_), (Size)fmi_sym(h, size), (Ser)fmi_sym(h, ser),
+                (DeSer)fmi_sym(h, deser)};
     return s;
 }
 
@@ -83,13 +58,6 @@ static int leave_states(const States *s, Comp c) {
 
 /* ---- FMI 3.0 ---- */
 
-typedef Comp (*Inst3)(const char *, const char *, const char *, _Bool, _Bool, _Bool, _Bool, const unsigned *, size_t,
-                      void *, void *, void *);
-typedef int (*Enter3)(Comp, _Bool, double, double, _Bool, double);
-typedef int (*DoStep3)(Comp, double, double, _Bool, _Bool *, _Bool *, _Bool *, double *);
-typedef int (*GetF64)(Comp, const unsigned *, size_t, double *, size_t);
-typedef int (*SetF64)(Comp, const unsigned *, size_t, const double *, size_t);
-
 static Comp inst3_c;
 static GetF64 get_f64;
 static SetF64 set_f64;
@@ -108,19 +76,19 @@ static void on_update(void *env, double t, _Bool set, _Bool get, _Bool fin, _Boo
     }
 }
 
-static int fmi3_cycle(void *h, const char *token) {
-    Inst3 inst = (Inst3)sym(h, "fmi3InstantiateCoSimulation");
-    void (*free_inst)(Comp) = (void (*)(Comp))sym(h, "fmi3FreeInstance");
-    Enter3 enter = (Enter3)sym(h, "fmi3EnterInitializationMode");
-    Plain exit_init = (Plain)sym(h, "fmi3ExitInitializationMode");
-    Plain reset = (Plain)sym(h, "fmi3Reset");
-    DoStep3 step = (DoStep3)sym(h, "fmi3DoStep");
+static int fmi3_cycle(FmiLib h, const char *token) {
+    Inst3 inst = (Inst3)fmi_sym(h, "fmi3InstantiateCoSimulation");
+    FreeInst free_inst = (FreeInst)fmi_sym(h, "fmi3FreeInstance");
+    Enter3 enter = (Enter3)fmi_sym(h, "fmi3EnterInitializationMode");
+    Plain exit_init = (Plain)fmi_sym(h, "fmi3ExitInitializationMode");
+    Plain reset = (Plain)fmi_sym(h, "fmi3Reset");
+    DoStep3 step = (DoStep3)fmi_sym(h, "fmi3DoStep");
     States states = states_of(h, "fmi3GetFMUState", "fmi3FreeFMUState", "fmi3SerializedFMUStateSize", "fmi3SerializeFMUState",
                               "fmi3DeserializeFMUState");
-    get_f64 = (GetF64)sym(h, "fmi3GetFloat64");
-    set_f64 = (SetF64)sym(h, "fmi3SetFloat64");
+    get_f64 = (GetF64)fmi_sym(h, "fmi3GetFloat64");
+    set_f64 = (SetF64)fmi_sym(h, "fmi3SetFloat64");
     const unsigned required[2] = {1, 11};
-    Comp c = inst("valgrind3", token, "/tmp/", 0, 0, 0, 1, required, 2, NULL, NULL, (void *)on_update);
+    Comp c = inst("valgrind3", token, "/tmp/", 0, 0, 0, 1, required, 2, NULL, NULL, on_update);
     if (!c) {
         fprintf(stderr, "fmi3InstantiateCoSimulation returned NULL\n");
         return 1;
@@ -146,14 +114,14 @@ static int fmi3_cycle(void *h, const char *token) {
 }
 
 /* One fmi2 life cycle, with its symbols from h. */
-static int fmi2_cycle(void *h, const char *guid) {
-    Inst inst = (Inst)sym(h, "fmi2Instantiate");
-    void (*free_inst)(Comp) = (void (*)(Comp))sym(h, "fmi2FreeInstance");
-    Setup setup = (Setup)sym(h, "fmi2SetupExperiment");
-    Plain enter = (Plain)sym(h, "fmi2EnterInitializationMode");
-    Plain exit_init = (Plain)sym(h, "fmi2ExitInitializationMode");
-    Plain reset = (Plain)sym(h, "fmi2Reset");
-    DoStep step = (DoStep)sym(h, "fmi2DoStep");
+static int fmi2_cycle(FmiLib h, const char *guid) {
+    Inst inst = (Inst)fmi_sym(h, "fmi2Instantiate");
+    FreeInst free_inst = (FreeInst)fmi_sym(h, "fmi2FreeInstance");
+    Setup setup = (Setup)fmi_sym(h, "fmi2SetupExperiment");
+    Plain enter = (Plain)fmi_sym(h, "fmi2EnterInitializationMode");
+    Plain exit_init = (Plain)fmi_sym(h, "fmi2ExitInitializationMode");
+    Plain reset = (Plain)fmi_sym(h, "fmi2Reset");
+    DoStep step = (DoStep)fmi_sym(h, "fmi2DoStep");
     States states = states_of(h, "fmi2GetFMUstate", "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
                               "fmi2DeSerializeFMUstate");
     Callbacks cb = {0};
@@ -181,11 +149,7 @@ int main(int argc, char **argv) {
         fprintf(stderr, "usage: lifecycle LIB GUID CYCLES\n");
         return 2;
     }
-    void *h = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!h) {
-        fprintf(stderr, "dlopen: %s\n", dlerror());
-        return 2;
-    }
+    FmiLib h = fmi_open(argv[1]);
     int cycles = atoi(argv[3]);
     for (int i = 0; i < cycles; i++) {
         if (fmi2_cycle(h, argv[2])) return 1;
