@@ -35,6 +35,9 @@ TOKEN=$(grep -o 'instantiationToken="[^"]*"' modelDescription/modelDescription-f
 valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=3 \
   target/valgrind-lifecycle target/release/libgearpair.so "$GUID" 50 "$TOKEN"
 
+step "cross-platform hosts: win64 under wine, aarch64 under qemu, bitwise against linux64"
+bash tests/cross/run.sh GearPair.fmu GearPair-fmi3.fmu
+
 step "Python virtual environment (fmpy_tests/.venv)"
 PY=${PYTHON:-python3}
 if [ ! -x fmpy_tests/.venv/bin/python ]; then
