@@ -272,6 +272,7 @@ static const Vr INT_OUT[] = {59, 60};
 /* The outputs with an exact first derivative (docs/fmi.md, Output derivatives). */
 static const Vr DER_OUT[] = {10, 11, 13, 15, 30, 31, 50};
 #define N_DER_OUT (sizeof DER_OUT / sizeof DER_OUT[0])
+#define N_SNAP (N_REAL_OUT + 2 + N_DER_OUT)
 
 static F make(int v, const char *name) {
     F f = {v, NULL, 0.0};
@@ -279,7 +280,7 @@ static F make(int v, const char *name) {
         f.c = A2.inst(name, 1, GUID2, NULL, &CB2, 0, 0);
     else
         f.c = A3.inst(name, TOKEN3, NULL, 0, 0, 0, 0, NULL, 0, (void *)name, logger3, NULL);
-    printf("fmi%dInstantiate(%s) -> %s\n", v, name, f.c ? "instance" : "NULL");
+    printf("%s(%s) -> %s\n", v == 2 ? "fmi2Instantiate" : "fmi3InstantiateCoSimulation", name, f.c ? "instance" : "NULL");
     check(f.c != NULL, "instantiation with the right GUID / token makes an instance");
     return f;
 }
@@ -301,16 +302,40 @@ static int state_size(F *f, void *s, size_t *n) { return (f->v == 2 ? A2.size : 
 static int serialize(F *f, void *s, unsigned char *b, size_t n) { return (f->v == 2 ? A2.ser : A3.ser)(f->c, s, b, n); }
 static int deserialize(F *f, const unsigned char *b, size_t n, void **s) { return (f->v == 2 ? A2.deser : A3.deser)(f->c, b, n, s); }
 
-/* "fmi2Name" or "fmi3Name" for printing. */
+/* The FMI 3.0 spelling of an FMI 2.0 function name's start (SetReal:
+ * SetFloat64, ...), or name itself. */
+static const char *fmi3_name(const char *name, const char **rest) {
+    static const char *const map[][2] = {
+        {"GetRealOutputDerivatives", "GetOutputDerivatives"}, {"SetReal", "SetFloat64"}, {"GetReal", "GetFloat64"},
+        {"SetInteger", "SetInt32"}, {"GetInteger", "GetInt32"}, {"GetFMUstate", "GetFMUState"},
+        {"SetFMUstate", "SetFMUState"}, {"FreeFMUstate", "FreeFMUState"},
+        {"SerializedFMUstateSize", "SerializedFMUStateSize"}, {"SerializeFMUstate", "SerializeFMUState"},
+        {"DeSerializeFMUstate", "DeserializeFMUState"}};
+    for (size_t i = 0; i < sizeof map / sizeof map[0]; i++) {
+        size_t n = strlen(map[i][0]);
+        if (strncmp(name, map[i][0], n) == 0) {
+            *rest = name + n;
+            return map[i][1];
+        }
+    }
+    *rest = "";
+    return name;
+}
+
+/* "fmi2" or "fmi3" and the function name (in FMI 2.0 spelling) of the
+ * instance's interface, for printing; the last 8 stay valid. */
 static const char *nm(F *f, const char *name) {
-    static char buf[8][96];
+    static char buf[8][128];
     static int i;
+    const char *rest = "";
     i = (i + 1) % 8;
-    snprintf(buf[i], sizeof buf[i], "fmi%d%s", f->v, name);
+    if (f->v == 3) name = fmi3_name(name, &rest);
+    snprintf(buf[i], sizeof buf[i], "fmi%d%s%s", f->v, name, rest);
     return buf[i];
 }
 
-/* Start time 0, no stop time: initialized, in Step Mode / StepComplete. */
+/* Initialization from start, no stop time, T_in set in Initialization
+ * Mode: the instance in StepComplete / Step Mode. Prints mesh.zeta. */
 static void init(F *f, double start) {
     if (f->v == 2) {
         expect(nm(f, "SetupExperiment"), A2.setup(f->c, 0, 0.0, start, 0, 0.0), 0);
@@ -328,12 +353,12 @@ static void init(F *f, double start) {
 
 /* Start values other than the defaults, of every type. */
 static void parameters(F *f) {
-    expect(nm(f, "Set seed = 42"), set_i(f, 117, 42), 0);
-    expect(nm(f, "Set mesh.zeta = 0.05"), set_r(f, 109, 0.05), 0);
-    expect(nm(f, "Set friction.mu0 = 0.08"), set_r(f, 126, 0.08), 0);
-    expect(nm(f, "Set te.amplitude = 4e-6"), set_r(f, 122, 4e-6), 0);
-    expect(nm(f, "Set mesh.backlash = 2e-4"), set_r(f, 111, 2e-4), 0);
-    expect(nm(f, "Set contact.random = false"), set_b(f, 120, 0), 0);
+    expect(nm(f, "SetInteger(seed = 42)"), set_i(f, 117, 42), 0);
+    expect(nm(f, "SetReal(mesh.zeta = 0.05)"), set_r(f, 109, 0.05), 0);
+    expect(nm(f, "SetReal(friction.mu0 = 0.08)"), set_r(f, 126, 0.08), 0);
+    expect(nm(f, "SetReal(te.amplitude = 4e-6)"), set_r(f, 122, 4e-6), 0);
+    expect(nm(f, "SetReal(mesh.backlash = 2e-4)"), set_r(f, 111, 2e-4), 0);
+    expect(nm(f, "SetBoolean(contact.random = false)"), set_b(f, 120, 0), 0);
 }
 
 /* One step of h from the host's time; prints the step's answers. */
@@ -357,8 +382,8 @@ static int step(F *f, double h) {
     return st;
 }
 
-/* Reads and prints every output and the exact derivatives; bits[] (N_REAL_OUT
- * + 2 + N_DER_OUT values) gets their patterns. */
+/* Reads and prints every output and the exact derivatives; out (when not
+ * NULL: N_SNAP values) gets their bit patterns. */
 static void outputs(F *f, uint64_t *out) {
     double r[N_REAL_OUT], d[N_DER_OUT];
     int n[2] = {0, 0}, order[N_DER_OUT];
@@ -391,7 +416,6 @@ static void outputs(F *f, uint64_t *out) {
     if (out) out[N_REAL_OUT] = (uint64_t)n[0], out[N_REAL_OUT + 1] = (uint64_t)n[1];
 }
 
-#define N_SNAP (N_REAL_OUT + 2 + N_DER_OUT)
 /* Step sizes: on the 10 us grid, off it, below it, several grid steps. */
 static const double H[] = {1e-4, 1e-5, 3.7e-5, 2.5e-4, 1.3e-6, 1e-3, 4.2e-5, 7.77e-5};
 #define N_H (sizeof H / sizeof H[0])
@@ -401,8 +425,8 @@ static const double H[] = {1e-4, 1e-5, 3.7e-5, 2.5e-4, 1.3e-6, 1e-3, 4.2e-5, 7.7
 static void run_steps(F *f, int from, int to, uint64_t *snap) {
     for (int k = from; k < to; k++) {
         printf("step %d\n", k);
-        expect(nm(f, "Set T_in"), set_r(f, T_IN, 2340.7 + 25.0 * (k % 5)), 0);
-        expect(nm(f, "Set T_load"), set_r(f, T_LOAD, 1814.879928 - 10.0 * (k % 3)), 0);
+        expect(nm(f, "SetReal(T_in)"), set_r(f, T_IN, 2340.7 + 25.0 * (k % 5)), 0);
+        expect(nm(f, "SetReal(T_load)"), set_r(f, T_LOAD, 1814.879928 - 10.0 * (k % 3)), 0);
         if (f->v == 2 && k % 4 == 2) {
             int order = 1;
             double slope = 4.0e5;
@@ -722,25 +746,27 @@ static void bad_values(F *f) {
 /* Parameters out of bounds, not finite, not a gear pair; bad times. */
 static void bad_parameters(F *f) {
     printf("-- bad parameters and times\n");
-    expect(nm(f, "Set geometry.module = 1 (max 0.1)"), set_r(f, 100, 1.0), 3);
+    expect(nm(f, "SetReal(geometry.module = 1, max 0.1)"), set_r(f, 100, 1.0), 3);
     recovers(f);
-    expect(nm(f, "Set pinion.z = 5 (min 12)"), set_i(f, 132, 5), 3);
+    expect(nm(f, "SetInteger(pinion.z = 5, min 12)"), set_i(f, 132, 5), 3);
     recovers(f);
-    expect(nm(f, "Set mesh.backlash = NaN"), set_r(f, 111, NAN), 3);
+    expect(nm(f, "SetReal(mesh.backlash = NaN)"), set_r(f, 111, NAN), 3);
     recovers(f);
-    expect(nm(f, "Set geometry.ha = 0.5 (in bounds)"), set_r(f, 103, 0.5), 0);
+    expect(nm(f, "SetReal(geometry.ha = 0.5, in bounds)"), set_r(f, 103, 0.5), 0);
     if (f->v == 2) expect("fmi2SetupExperiment", A2.setup(f->c, 0, 0, 0, 0, 0), 0);
     int st = f->v == 2 ? A2.enter(f->c) : A3.enter(f->c, 0, 0, 0, 0, 0);
     expect(nm(f, "EnterInitializationMode: geometry.ha = 0.5 makes no gear pair"), st, 3);
     recovers(f);
     st = f->v == 2 ? A2.setup(f->c, 0, 0, 1.0, 1, 0.5) : A3.enter(f->c, 0, 0, 1.0, 1, 0.5);
-    expect(nm(f, "start 1, stop 0.5"), st, 3);
+    expect(f->v == 2 ? "fmi2SetupExperiment(start 1, stop 0.5)" : "fmi3EnterInitializationMode(start 1, stop 0.5)", st, 3);
     recovers(f);
     st = f->v == 2 ? A2.setup(f->c, 0, 0, 1e12, 0, 0) : A3.enter(f->c, 0, 0, 1e12, 0, 0);
-    expect(nm(f, "start 1e12 s: doubles too far apart"), st, 3);
+    expect(f->v == 2 ? "fmi2SetupExperiment(start 1e12 s: doubles too far apart)"
+                     : "fmi3EnterInitializationMode(start 1e12 s: doubles too far apart)",
+           st, 3);
     recovers(f);
     st = f->v == 2 ? A2.setup(f->c, 0, 0, 0, 1, 1e-3) : A3.enter(f->c, 0, 0, 0, 1, 1e-3);
-    expect(nm(f, "stop time 1e-3"), st, 0);
+    expect(f->v == 2 ? "fmi2SetupExperiment(stop 1e-3)" : "fmi3EnterInitializationMode(stop 1e-3)", st, 0);
     if (f->v == 2) expect("fmi2EnterInitializationMode", A2.enter(f->c), 0);
     expect(nm(f, "ExitInitializationMode"), f->v == 2 ? A2.exit_init(f->c) : A3.exit_init(f->c), 0);
     expect(nm(f, "DoStep(0, 2e-3) past the stop time"), step(f, 2e-3), 3);
@@ -752,8 +778,8 @@ static void bad_parameters(F *f) {
 static void divergence(F *f) {
     uint64_t before[N_SNAP], after[N_SNAP];
     printf("-- a diverging state\n");
-    expect(nm(f, "Set solver.h = 1e-3"), set_r(f, 116, 1e-3), 0);
-    expect(nm(f, "Set noise.dt = 1"), set_r(f, 129, 1.0), 0);
+    expect(nm(f, "SetReal(solver.h = 1e-3)"), set_r(f, 116, 1e-3), 0);
+    expect(nm(f, "SetReal(noise.dt = 1)"), set_r(f, 129, 1.0), 0);
     init(f, 0.0);
     outputs(f, before);
     expect(nm(f, "DoStep(0, 0.05): the state diverges"), step(f, 0.05), 3);
