@@ -85,6 +85,8 @@ if [ -z "$LIB_LINUX64" ]; then
   echo "cross: the FMUs carry no linux64 binary, the reference" >&2
   exit 1
 fi
+[ -n "$LIB_WIN64" ] || echo "cross: the FMUs carry no win64 binary: win64 not tested"
+[ -n "$LIB_AARCH64" ] || echo "cross: GearPair-fmi3.fmu carries no aarch64-linux binary: aarch64 not tested"
 
 # ---- toolchains ----
 
