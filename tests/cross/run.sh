@@ -159,8 +159,7 @@ run_host() {
   local rc=$?
   if [ $rc -ne 0 ]; then
     echo "$plat: host $mode exited $rc" >&2
-    grep -m 20 FAIL "$OUT/$plat/$mode.txt" >&2 || true
-    head -20 "$OUT/$plat/$mode.err" >&2
+    head -20 "$OUT/$plat/$mode.err" >&2 # the host's first 20 FAIL lines, or why it stopped
   fi
   return $rc
 }
