@@ -300,7 +300,9 @@ static int set_state(F *f, void *s) { return (f->v == 2 ? A2.set_state : A3.set_
 static int free_state(F *f, void **s) { return (f->v == 2 ? A2.free_state : A3.free_state)(f->c, s); }
 static int state_size(F *f, void *s, size_t *n) { return (f->v == 2 ? A2.size : A3.size)(f->c, s, n); }
 static int serialize(F *f, void *s, unsigned char *b, size_t n) { return (f->v == 2 ? A2.ser : A3.ser)(f->c, s, b, n); }
-static int deserialize(F *f, const unsigned char *b, size_t n, void **s) { return (f->v == 2 ? A2.deser : A3.deser)(f->c, b, n, s); }
+static int deserialize(F *f, const unsigned char *b, size_t n, void **s) {
+    return (f->v == 2 ? A2.deser : A3.deser)(f->c, b, n, s);
+}
 
 /* The FMI 3.0 spelling of an FMI 2.0 function name's start (SetReal:
  * SetFloat64, ...), or name itself. */
@@ -1138,7 +1140,10 @@ static int exec(Seq *q, const Call *c) {
     if (c->op != INST && !f->c) return -1; /* no instance: the sequence is broken */
     switch (c->op) {
     case INST: return exec_inst(q, c->i[0]);
-    case FREE: free_inst(f); f->c = NULL; return 0;
+    case FREE:
+        free_inst(f);
+        f->c = NULL;
+        return 0;
     case SETUP:
         return f->v == 2 ? A2.setup(f->c, 0, 0, c->d[0], c->i[0], c->d[1]) : A3.enter(f->c, 0, 0, c->d[0], c->i[0] != 0, c->d[1]);
     case ENTER: return f->v == 2 ? A2.enter(f->c) : -1;
@@ -1212,32 +1217,43 @@ static int gen_slot(const Seq *q) {
     return k;
 }
 
-/* A call for the sequence's state; t is the host's estimate of the FMU's time. */
+/* A random call (steps weigh most) for the sequence q; t is the host's
+ * estimate of the FMU's time. */
 static Call gen_call(const Seq *q, double t) {
     int v = q->f.v;
-    static const int ops2[] = {SETUP, ENTER, EXIT, TERM, RESET, CANCEL, SETR, SETR, SETR, SETI, SETB, GETR, GETI, STEP,
-                               STEP, STEP, STEP, STEP, STEP, STEP, STEP, STEP, INDER, OUTDER, STATUS, LOG, GETST, GETST, SETST, SETST_BAD, FREEST,
-                               SER, DESER, DESER, XSTEP};
-    static const int ops3[] = {SETUP, EXIT, TERM, RESET, CFG, XCFG, EVENT, SETR, SETR, SETR, SETI, SETB, GETR, GETI, STEP,
-                               STEP, STEP, STEP, STEP, STEP, STEP, STEP, STEP, OUTDER, LOG, GETST, GETST, SETST, SETST_BAD, FREEST, SER, DESER,
-                               DESER, XSTEP};
+    /* Each call by its weight: steps most often. */
+    static const int ops2[] = {SETUP, ENTER, EXIT, TERM, RESET, CANCEL, SETR, SETR, SETR, SETI, SETB, GETR, GETI,
+                               STEP, STEP, STEP, STEP, STEP, STEP, STEP, STEP, STEP, INDER, OUTDER, STATUS, LOG,
+                               GETST, GETST, SETST, SETST_BAD, FREEST, SER, DESER, DESER, XSTEP};
+    static const int ops3[] = {SETUP, EXIT, TERM, RESET, CFG, XCFG, EVENT, SETR, SETR, SETR, SETI, SETB, GETR, GETI,
+                               STEP, STEP, STEP, STEP, STEP, STEP, STEP, STEP, STEP, OUTDER, LOG,
+                               GETST, GETST, SETST, SETST_BAD, FREEST, SER, DESER, DESER, XSTEP};
     Call c = {0, 0, 0, {0, 0, 0}, {0, 0, 0}};
     c.op = v == 2 ? ops2[below(sizeof ops2 / sizeof ops2[0])] : ops3[below(sizeof ops3 / sizeof ops3[0])];
     if (c.op == DESER && !q->len) c.op = SER; /* nothing serialized yet */
     int r = below(10);
     switch (c.op) {
-    case SETUP: c.d[0] = r < 7 ? 0.0 : (r < 9 ? 1.5 : 1e12); c.i[0] = below(2); c.d[1] = c.d[0] + (below(4) ? 0.01 : -1.0); break;
+    case SETUP: /* start 0, 1.5 or 1e12 (too large); stop defined or not, after the start or before it */
+        c.d[0] = r < 7 ? 0.0 : (r < 9 ? 1.5 : 1e12);
+        c.i[0] = below(2);
+        c.d[1] = c.d[0] + (below(4) ? 0.01 : -1.0);
+        break;
     case SETR: c.i[0] = (int)GEN_REAL[below(sizeof GEN_REAL / sizeof GEN_REAL[0])]; c.d[0] = gen_value((Vr)c.i[0]); break;
     case SETI: c.i[0] = (int)GEN_INT[below(sizeof GEN_INT / sizeof GEN_INT[0])]; c.i[1] = below(50); break;
     case SETB: c.i[0] = below(4) ? 118 + below(3) : 1; c.i[1] = below(2); break;
-    case GETR: c.i[0] = (int)(below(4) ? REAL_OUT[below(N_REAL_OUT)] : GEN_REAL[below(sizeof GEN_REAL / sizeof GEN_REAL[0])]); break;
+    case GETR:
+        c.i[0] = (int)(below(4) ? REAL_OUT[below(N_REAL_OUT)] : GEN_REAL[below(sizeof GEN_REAL / sizeof GEN_REAL[0])]);
+        break;
     case GETI: c.i[0] = (int)GEN_INT[below(sizeof GEN_INT / sizeof GEN_INT[0])]; break;
     case STEP: case XSTEP:
         c.d[0] = r < 8 ? t : (r == 8 ? t + 1e-3 : t + 1e-9); /* right, wrong, within tolerance */
         c.d[1] = GEN_H[below(8) ? below(5) : below(sizeof GEN_H / sizeof GEN_H[0])];
         break;
     case INDER: c.i[0] = below(4) ? T_IN : 11; c.i[1] = below(4) ? 1 : 2; c.d[0] = r ? 1e4 * below(10) : NAN; break;
-    case OUTDER: c.i[0] = (int)DER_OUT[below(N_DER_OUT)]; c.i[1] = r < 8 ? 1 : r - 8 + (r == 9); if (r == 7) c.i[0] = 12; break;
+    case OUTDER: /* mostly an output with a derivative, of order 1; else pinion.alpha, order 0 or 2 */
+        c.i[0] = r == 7 ? 12 : (int)DER_OUT[below(N_DER_OUT)];
+        c.i[1] = r < 8 ? 1 : (r == 8 ? 0 : 2);
+        break;
     case STATUS: c.i[0] = below(4); break;
     case LOG: c.i[0] = below(2); c.i[1] = below(4); break;
     case GETST: c.i[0] = below(SLOTS); break;
