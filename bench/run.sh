@@ -30,7 +30,7 @@ for l in sys.stdin:
     if m.get("reason")=="compiler-artifact" and m["target"]["name"]=="perf" and m.get("executable"): print(m["executable"])')
 LIB=$PWD/target/profiling/libgearpair.so
 FMU=$OUT/GearPair.fmu
-cargo run --release -p gearpair-build --bin package-fmu -- --library "$LIB" --out "$FMU" 2>&1 | tail -1 >&2
+cargo run --release -p gearpair-build --bin package-fmu -- --native-only --library "$LIB" --out "$FMU" 2>&1 | tail -1 >&2
 GUID=$(unzip -p "$FMU" modelDescription.xml | grep -o 'guid="[^"]*"' | head -1 | cut -d'"' -f2)
 TOKEN=$(unzip -p "$OUT/GearPair-fmi3.fmu" modelDescription.xml | grep -o 'instantiationToken="[^"]*"' | head -1 | cut -d'"' -f2)
 # The harness sets the FMU's solver.h to the core's default step

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Every test of GearPair from a fresh checkout: the README's test command.
 # Checks formatting and lints, builds the workspace, runs the cargo tests of
-# every crate, packages GearPair.fmu and GearPair-fmi3.fmu, makes a Python
+# every crate, installs Debian's cross toolchains when missing, packages
+# GearPair.fmu and GearPair-fmi3.fmu for linux64, win64 and aarch64-linux,
+# runs the cross-platform host under wine and qemu-user, makes a Python
 # virtual environment with the pinned fmpy_tests/requirements.txt and runs
 # pytest over fmpy_tests/; then builds the Python package (python/, maturin)
 # into the same venv and runs its pytest (python/tests). Fails when any step
@@ -21,8 +23,23 @@ step "cargo build (release) and cargo test"
 cargo build --release --locked --workspace --all-targets
 cargo test --locked --workspace
 
-step "package GearPair.fmu and GearPair-fmi3.fmu"
-cargo run --release --locked -p gearpair-build --bin package-fmu -- --no-build
+step "cross toolchains (Debian): win64 and aarch64-linux builds, wine and qemu-user to test them"
+# Debian's Rust (rustc-web, cargo-web, rust-web-src) builds the standard
+# library for the other targets (rustup cannot download them here); mingw-w64
+# and the aarch64 gcc link them; wine and qemu-user run their test hosts.
+CROSS_PKGS=(rustc-web cargo-web rust-web-src mingw-w64 gcc-aarch64-linux-gnu libc6-dev-arm64-cross wine wine64 qemu-user)
+missing=()
+for p in "${CROSS_PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  echo "installing ${missing[*]}"
+  $SUDO apt-get update -qq && $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+step "package GearPair.fmu and GearPair-fmi3.fmu for every platform (linux64, win64, aarch64-linux)"
+cargo run --release --locked -p gearpair-build --bin package-fmu -- --all-platforms
 
 step "valgrind: FMU life cycles that leave FMU states to fmi2FreeInstance and fmi3FreeInstance"
 if ! command -v valgrind >/dev/null 2>&1; then
@@ -36,7 +53,7 @@ valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --e
   target/valgrind-lifecycle target/release/libgearpair.so "$GUID" 50 "$TOKEN"
 
 step "cross-platform hosts: win64 under wine, aarch64 under qemu, bitwise against linux64"
-bash tests/cross/run.sh GearPair.fmu GearPair-fmi3.fmu
+CROSS_REQUIRE_ALL=1 bash tests/cross/run.sh GearPair.fmu GearPair-fmi3.fmu
 
 step "Python virtual environment (fmpy_tests/.venv)"
 PY=${PYTHON:-python3}

@@ -85,8 +85,13 @@ if [ -z "$LIB_LINUX64" ]; then
   echo "cross: the FMUs carry no linux64 binary, the reference" >&2
   exit 1
 fi
-[ -n "$LIB_WIN64" ] || echo "cross: the FMUs carry no win64 binary: win64 not tested"
-[ -n "$LIB_AARCH64" ] || echo "cross: GearPair-fmi3.fmu carries no aarch64-linux binary: aarch64 not tested"
+# CROSS_REQUIRE_ALL=1 (tests/run_all.sh): a platform the FMUs lack fails.
+lacking() {
+  echo "cross: $1: $2 not tested" >&2
+  [ "${CROSS_REQUIRE_ALL:-0}" != 1 ] || { echo "cross: every platform is required (CROSS_REQUIRE_ALL=1)" >&2; exit 1; }
+}
+[ -n "$LIB_WIN64" ] || lacking "the FMUs carry no win64 binary" win64
+[ -n "$LIB_AARCH64" ] || lacking "GearPair-fmi3.fmu carries no aarch64-linux binary" aarch64
 
 # ---- toolchains ----
 
