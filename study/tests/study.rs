@@ -119,12 +119,13 @@ fn every_number_is_finite() {
         }
     }
     // null only where a value is absent by design: a case that is not a copy,
-    // or a step that diverged.
+    // a step that diverged, or no bracket when no listed step diverged.
     let nulls = json.matches("null").count();
     let allowed = json.matches("\"same_as\": null").count()
         + json.matches("\"diverged_at\": null").count()
         + 2 * json.matches("\"rms_error\": null").count()
-        + json.matches("\"why\": null").count();
+        + json.matches("\"why\": null").count()
+        + json.matches("\"limit_bracket\": null").count();
     assert_eq!(nulls, allowed, "unexpected nulls in results.json");
 }
 
@@ -160,16 +161,25 @@ fn case_b_spectrum_peaks_at_the_mesh_frequency() {
     }
 }
 
+/// The paper's 0.15 ms step lies beyond RK4's linear stability limit of the
+/// highest mode (0.121 ms). With the model's damping its run either blows up
+/// or stays bounded with a DTE error far beyond the DTE fluctuation itself:
+/// which of the two depends on the last bits of the arithmetic (glibc's libm
+/// blew up at 13.3 ms, the libm crate's stays bounded at about 10 times the
+/// fluctuation; docs/model.md, section 9). Either way it is unusable, while
+/// 5 us is accurate to 5 %.
 #[test]
-fn step_study_finds_the_papers_step_unstable() {
+fn step_study_finds_the_papers_step_unusable() {
     let (res, _) = small();
     let st = res.step.as_ref().unwrap();
     let fine = st.rows.iter().find(|r| r.h == 5e-6).unwrap();
     assert!(fine.diverged.is_none() && fine.rel_error < 0.05, "{fine:?}");
     let paper = st.rows.iter().find(|r| r.h == 1.5e-4).unwrap();
-    assert!(paper.diverged.is_some(), "0.15 ms should diverge: {paper:?}");
-    let (lo, hi) = st.limit_bracket.unwrap();
-    assert!(lo >= 5e-6 && hi <= 1.5e-4 && lo < hi);
+    assert!(paper.diverged.is_some() || paper.rel_error > 1.0, "0.15 ms should diverge or be off by more than the DTE fluctuation: {paper:?}");
+    assert!(st.rk4_linear_limit < 1.5e-4, "linear limit {}", st.rk4_linear_limit);
+    if let Some((lo, hi)) = st.limit_bracket {
+        assert!(lo >= 5e-6 && hi <= 1.5e-4 && lo < hi);
+    }
 }
 
 #[test]
