@@ -161,11 +161,11 @@ fn the_communication_point_tolerance_is_solver_h_over_100() {
 }
 
 #[test]
-fn offsets_at_the_edge_of_the_tolerance_step_from_the_fmus_time() {
+fn offsets_at_the_edge_of_the_tolerance_end_at_the_hosts_end() {
     // Every point that passes the check leads to a successful step: a point
     // just below the FMU's time with a step shorter than the gap is a step of
-    // no length (its end is the FMU's time); a point just above steps from
-    // the FMU's own time.
+    // no length (its end is before the FMU's time); a point 0.9 tol early
+    // steps to the host's end, the grid point within tol of it.
     let fmu = deterministic("edge", 0.0);
     assert_eq!(fmu.step(0.0, 1e-4), OK);
     let before = fmu.snapshot_bits();

@@ -432,6 +432,35 @@ pub fn grid_target(tau: f64, h: f64) -> (u64, bool) {
     (kf as u64, (tau - kf * h).abs() <= tol)
 }
 
+/// Where an advance ends: the grid index `k` of the last grid point at or
+/// before the end, and the end's time since the start `tau` [s], which is
+/// k h when `on_grid`, else after k h and before (k + 1) h.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GridEnd {
+    pub k: u64,
+    pub tau: f64,
+    pub on_grid: bool,
+}
+
+impl GridEnd {
+    /// The end of an advance to `tau` [s] on the grid of step `h`: a tau
+    /// within [`GRID_TOL`] h of a grid point is that grid point ([`grid_target`]).
+    pub fn snapped(tau: f64, h: f64) -> GridEnd {
+        let (k, on_grid) = grid_target(tau, h);
+        GridEnd { k, tau: if on_grid { k as f64 * h } else { tau }, on_grid }
+    }
+
+    /// The end at `tau` [s] itself, not snapped: after the last grid point
+    /// at or before it (a grid point only if tau is k h exactly).
+    pub fn exact(tau: f64, h: f64) -> GridEnd {
+        let (mut k, _) = grid_target(tau, h);
+        if k > 0 && k != u64::MAX && k as f64 * h > tau {
+            k -= 1;
+        }
+        GridEnd { k, tau, on_grid: k as f64 * h == tau }
+    }
+}
+
 /// Whether a state can belong to a gear pair: finite, wheel centres within
 /// 0.1 m of their bearings, speeds below 1e5 rad/s, and teeth that overlap
 /// by less than 1 mm on either flank (the DTE within [-backlash - 1 mm,
@@ -579,14 +608,20 @@ impl Simulation {
     /// plausible state and finite inputs give finite outputs) it returns an
     /// error and keeps the state and `out` as they were.
     pub fn advance_to_outputs(&mut self, tau_end: f64, out: &mut Outputs) -> Result<(), SimError> {
+        self.advance_to_end_outputs(GridEnd::snapped(tau_end, self.model.params.h), out)
+    }
+
+    /// Advances to `end` (snapped or not, see [`GridEnd`]) and writes the
+    /// outputs there into `out`; on an error as [`Simulation::advance_to_outputs`].
+    pub fn advance_to_end_outputs(&mut self, end: GridEnd, out: &mut Outputs) -> Result<(), SimError> {
         let saved = self.state;
-        let r = self.advance_unchecked(tau_end).and_then(|()| {
+        let r = self.advance_end_unchecked(end).and_then(|()| {
             let o = self.outputs();
             if o.is_finite() {
                 *out = o;
                 Ok(())
             } else {
-                Err(SimError::NonFiniteOutputs { t: self.state.t0 + tau_end })
+                Err(SimError::NonFiniteOutputs { t: self.state.t0 + end.tau })
             }
         });
         r.inspect_err(|_| self.state = saved)
@@ -595,10 +630,15 @@ impl Simulation {
     /// [`Simulation::advance_to`] without the restore on an error.
     #[inline(always)]
     fn advance_unchecked(&mut self, tau_end: f64) -> Result<(), SimError> {
+        self.advance_end_unchecked(GridEnd::snapped(tau_end, self.model.params.h))
+    }
+
+    /// The advance to `end` without the restore on an error.
+    #[inline(always)]
+    fn advance_end_unchecked(&mut self, end: GridEnd) -> Result<(), SimError> {
         let h = self.model.params.h;
-        let (k_end, on_grid) = grid_target(tau_end, h);
-        let target = if on_grid { k_end as f64 * h } else { tau_end };
-        if target.is_nan() || target < self.state.t {
+        let GridEnd { k: k_end, tau: tau_end, on_grid } = end;
+        if tau_end.is_nan() || tau_end < self.state.t {
             return Err(SimError::TimeBackwards { from: self.state.t, to: tau_end });
         }
         let steps = k_end.saturating_sub(self.state.k);

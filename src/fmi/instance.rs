@@ -18,7 +18,7 @@ use super::log::{Cat, Logger};
 use super::machine::{Interface, Mask, ModelState};
 use super::table::{table, FmiType, Table, TIME_NAME, TIME_VR};
 use super::types::Status;
-use crate::core::integrator::{check_state, GRID_TOL, MAX_STEPS_PER_ADVANCE};
+use crate::core::integrator::{check_state, GridEnd, GRID_TOL, MAX_STEPS_PER_ADVANCE};
 use crate::core::registry::{Access, Causality, Var};
 use crate::core::{Inputs, Model, Outputs, ParamSet, Params, SimState, Simulation};
 use std::ffi::c_void;
@@ -556,10 +556,11 @@ impl Instance {
     // ---- stepping -----------------------------------------------------
 
     /// Checks a step of length `h` from the host's `t_c`, which must match
-    /// the FMU's time within [`time_tol`]; returns its end as a time since
-    /// the start. The work is bounded (`MAX_STEPS_PER_ADVANCE`), the end
-    /// resolvable and not past the stop time, the inputs finite up to it.
-    pub(crate) fn plan_step(&self, t_c: f64, h: f64) -> Result<f64, FmiError> {
+    /// the FMU's time within [`time_tol`], and returns where it ends
+    /// ([`Instance::step_end`]; None: a step of no length). The work is
+    /// bounded (`MAX_STEPS_PER_ADVANCE`), the end resolvable and not past the
+    /// stop time, the inputs finite up to it.
+    pub(crate) fn plan_step(&self, t_c: f64, h: f64) -> Result<Option<GridEnd>, FmiError> {
         let tol = time_tol(&self.s.params.params);
         let t = self.time();
         if !t_c.is_finite() || (t_c - t).abs() > tol {
@@ -568,14 +569,14 @@ impl Instance {
         if !h.is_finite() || h <= 0.0 {
             return Err(FmiError::StepSize(h));
         }
+        let Some(end) = self.step_end(t_c, h) else { return Ok(None) };
         let sim = self.sim.as_ref().expect("an initialized instance has a run");
-        let tau = sim.time() + h;
-        let steps = sim.steps_to(tau);
+        let steps = end.k.saturating_sub(sim.grid_index());
         if steps > MAX_STEPS_PER_ADVANCE {
             let fmi = self.iface.prefix();
             return Err(FmiError::StepTooLong { size: h, steps, max: MAX_STEPS_PER_ADVANCE, h: sim.model().params.h, fmi });
         }
-        let target = sim.start_time() + tau;
+        let target = sim.start_time() + end.tau;
         resolvable("the step's end", target, tol)?;
         if let Some(stop) = self.s.stop_time {
             if target > stop + tol {
@@ -583,27 +584,48 @@ impl Instance {
             }
         }
         let ramp = sim.inputs();
-        if !ramp.at(tau).is_finite() {
-            return Err(FmiError::InputsNotFinite { at: target, u: ramp.at(tau) });
+        if !ramp.at(end.tau).is_finite() {
+            return Err(FmiError::InputsNotFinite { at: target, u: ramp.at(end.tau) });
         }
-        Ok(tau)
+        Ok(Some(end))
+    }
+
+    /// Where the step of length `h` from the host's `t_c` ends: at the
+    /// host's end t_c + h (as a time since the start: the FMU's time plus h
+    /// plus the host's offset t_c - time, so that no offset survives the
+    /// step), or at the grid point within [`time_tol`] of it when that grid
+    /// point is after the FMU's time. None when that end is not after the
+    /// FMU's time beyond rounding (4 ulps): a step of no length.
+    fn step_end(&self, t_c: f64, h: f64) -> Option<GridEnd> {
+        let sim = self.sim.as_ref().expect("an initialized instance has a run");
+        let (now, grid_h) = (sim.time(), sim.model().params.h);
+        let t = sim.start_time() + now;
+        let ahead = h + (t_c - t);
+        let rounding = 4.0 * spacing(t.abs().max(now.abs()).max((t_c + h).abs()));
+        if ahead <= rounding {
+            return None;
+        }
+        let tau = (now + h) + (t_c - t);
+        let snapped = GridEnd::snapped(tau, grid_h);
+        let end = if snapped.on_grid && snapped.tau <= now { GridEnd::exact(tau, grid_h) } else { snapped };
+        (end.tau > now).then_some(end)
     }
 
     /// fmi2DoStep, and fmi3DoStep without an intermediate-update callback:
-    /// the step of length `h` from the FMU's time ([`Instance::plan_step`]);
-    /// its end within the tolerance of a grid point is the grid point. A
-    /// refused or failed step changes nothing.
+    /// the step from the host's `t_c` by `h` to its end ([`Instance::plan_step`]);
+    /// a step of no length changes nothing. A refused or failed step changes nothing.
     pub fn do_step(&mut self, t_c: f64, h: f64) -> Result<Status, FmiError> {
-        let tau = self.plan_step(t_c, h)?;
-        self.advance_to(tau)?;
+        if let Some(end) = self.plan_step(t_c, h)? {
+            self.advance_to(end)?;
+        }
         Ok(Status::OK)
     }
 
-    /// Advances the run to the time since the start `tau` [s] with the
-    /// outputs there; on an error the run and the outputs stay as they were.
-    pub(crate) fn advance_to(&mut self, tau: f64) -> Result<(), FmiError> {
+    /// Advances the run to `end` with the outputs there; on an error the
+    /// run and the outputs stay as they were.
+    pub(crate) fn advance_to(&mut self, end: GridEnd) -> Result<(), FmiError> {
         let sim = self.sim.as_mut().expect("an initialized instance has a run");
-        sim.advance_to_outputs(tau, &mut self.out)?;
+        sim.advance_to_end_outputs(end, &mut self.out)?;
         Ok(())
     }
 

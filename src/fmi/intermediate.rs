@@ -37,7 +37,7 @@ use super::boundary::Reentrant;
 use super::error::FmiError;
 use super::machine::ModelState;
 use super::types::*;
-use crate::core::integrator::{grid_target, GRID_TOL};
+use crate::core::integrator::{GridEnd, GRID_TOL};
 use crate::core::registry::{of, Causality};
 use crate::core::Inputs;
 
@@ -121,22 +121,6 @@ struct Plan {
     h: f64,
 }
 
-/// Where a step ends: a time since the start, its last grid index at or
-/// before it, and whether it is that grid point.
-#[derive(Clone, Copy)]
-struct End {
-    tau: f64,
-    k: u64,
-    on_grid: bool,
-}
-
-impl End {
-    fn at(tau: f64, h: f64) -> End {
-        let (k, on_grid) = grid_target(tau, h);
-        End { tau: if on_grid { k as f64 * h } else { tau }, k, on_grid }
-    }
-}
-
 /// fmi3DoStep: without a callback as fmi2DoStep; with one, grid point by
 /// grid point (module documentation). Returns whether the step returned
 /// early. A refused or failed step changes nothing.
@@ -145,14 +129,14 @@ pub fn do_step(r: &mut Reentrant, t_c: f64, size: f64) -> Result<bool, FmiError>
         r.with(|i| i.do_step(t_c, size))?;
         return Ok(false);
     };
-    let (tau_end, cp, plan) = r.with(|i| {
-        let tau = i.plan_step(t_c, size)?;
+    let (planned, cp, plan) = r.with(|i| {
+        let end = i.plan_step(t_c, size)?;
         let sim = i.run();
         let (t0, h) = (sim.start_time(), sim.model().params.h);
         let plan = Plan { cb, early_return_allowed: i.cs3.early_return_allowed, sample_inputs: i.cs3.samples_inputs(), t0, h };
-        Ok::<_, FmiError>((tau, i.checkpoint(), plan))
+        Ok::<_, FmiError>((end, i.checkpoint(), plan))
     })?;
-    let planned = End::at(tau_end, plan.h);
+    let Some(planned) = planned else { return Ok(false) };
     let res = steps(r, &plan, planned);
     match res {
         Ok(end) => Ok(end.tau < planned.tau),
@@ -164,7 +148,7 @@ pub fn do_step(r: &mut Reentrant, t_c: f64, size: f64) -> Result<bool, FmiError>
 }
 
 /// The grid points of the step with a callback at each; returns where it ended.
-fn steps(r: &mut Reentrant, p: &Plan, planned: End) -> Result<End, FmiError> {
+fn steps(r: &mut Reentrant, p: &Plan, planned: GridEnd) -> Result<GridEnd, FmiError> {
     let mut end = planned;
     let mut k = r.with(|i| i.run().grid_index()) + 1;
     while k <= end.k {
@@ -172,16 +156,16 @@ fn steps(r: &mut Reentrant, p: &Plan, planned: End) -> Result<End, FmiError> {
         if p.sample_inputs {
             sample_inputs(r, p, k - 1, t_k)?;
         }
-        r.with(|i| i.advance_to(t_k))?;
+        r.with(|i| i.advance_to(GridEnd { k, tau: t_k, on_grid: true }))?;
         let can = p.early_return_allowed && !(end.on_grid && k == end.k);
         if let Some(t_r) = step_finished(r, p, p.t0 + t_k, can)? {
             let rel = t_r - p.t0;
             if rel.is_nan() || rel <= t_k + GRID_TOL * p.h {
-                end = End { tau: t_k, k, on_grid: true };
+                end = GridEnd { tau: t_k, k, on_grid: true };
                 break;
             }
             if rel < end.tau {
-                end = End::at(rel, p.h);
+                end = GridEnd::snapped(rel, p.h);
             }
         }
         k += 1;
@@ -189,7 +173,7 @@ fn steps(r: &mut Reentrant, p: &Plan, planned: End) -> Result<End, FmiError> {
     if !end.on_grid && p.sample_inputs {
         sample_inputs(r, p, end.k, end.tau)?;
     }
-    r.with(|i| i.advance_to(end.tau))?;
+    r.with(|i| i.advance_to(end))?;
     Ok(end)
 }
 
