@@ -78,7 +78,7 @@ fn unit_suffix(unit: &str) -> String {
 pub enum SimError {
     /// The state left the range of a gear pair (see `plausible` in the integrator).
     #[error(
-        "the state diverged (non-finite, a wheel centre beyond 0.1 m, a speed beyond 1e5 rad/s or teeth overlapping by 1 mm) by t = {} s: step solver.h too large, or an unstable parameter set; the state before the call is kept",
+        "the state diverged (non-finite, a wheel centre beyond 0.1 m or faster than 1e4 m/s, a speed beyond 1e5 rad/s, the input shaft twisted by 1e6 rad or teeth overlapping by 1 mm) by t = {} s: step solver.h too large, or an unstable parameter set; the state before the call is kept",
         Num(*.t)
     )]
     Diverged {

@@ -15,7 +15,7 @@
 //! whatever the communication points are.
 
 use super::dynamics::*;
-use super::error::{ParamError, SimError};
+use super::error::{Num, ParamError, SimError};
 use super::excitation::{NoiseCache, Realisation};
 use super::params::{DriveMode, Params};
 use nalgebra::{SMatrix, SVector};
@@ -461,27 +461,78 @@ impl GridEnd {
     }
 }
 
-/// Whether a state can belong to a gear pair: finite, wheel centres within
-/// 0.1 m of their bearings, speeds below 1e5 rad/s, and teeth that overlap
-/// by less than 1 mm on either flank (the DTE within [-backlash - 1 mm,
-/// 1 mm + |e|]; 1 mm of overlap would take some 1 MN). An unstable step
-/// grows through 1e150 before it turns non-finite, or, once the teeth
-/// separate, rattles at absurd amplitudes; either is reported as diverged
-/// rather than as numbers.
-fn plausible(m: &Model, y: &State) -> bool {
-    const X_MAX: f64 = 0.1; // [m]
-    const OMEGA_MAX: f64 = 1e5; // [rad/s]
-    const OVERLAP_MAX: f64 = 1e-3; // [m]
-    if !y.iter().all(|v| v.is_finite())
-        || ![XP, YP, XG, YG].iter().all(|&i| y[i].abs() < X_MAX)
-        || ![WP, WG].iter().all(|&i| y[i].abs() < OMEGA_MAX)
-    {
-        return false;
+/// Largest wheel-centre displacement of a plausible state [m].
+pub const X_MAX: f64 = 0.1;
+/// Largest wheel-centre velocity [m/s]: X_MAX at OMEGA_MAX.
+pub const V_MAX: f64 = 1e4;
+/// Largest wheel speed [rad/s].
+pub const OMEGA_MAX: f64 = 1e5;
+/// Largest twist of the input shaft, its angle less the pinion's in
+/// speed-driven mode, its angle itself in torque-driven mode (where the
+/// shaft is not modelled and its angle stays 0) [rad].
+pub const TWIST_MAX: f64 = 1e6;
+/// Largest overlap of the teeth [m]: 1 mm would take some 1 MN.
+pub const OVERLAP_MAX: f64 = 1e-3;
+
+/// The state components of the range check: name (the FMU's output, where
+/// there is one), index, bound, unit.
+const BOUNDED: [(&str, usize, f64, &str); 10] = [
+    ("pinion.x", XP, X_MAX, "m"),
+    ("pinion.y", YP, X_MAX, "m"),
+    ("gear.x", XG, X_MAX, "m"),
+    ("gear.y", YG, X_MAX, "m"),
+    ("pinion.vx", VXP, V_MAX, "m/s"),
+    ("pinion.vy", VYP, V_MAX, "m/s"),
+    ("gear.vx", VXG, V_MAX, "m/s"),
+    ("gear.vy", VYG, V_MAX, "m/s"),
+    ("pinion.omega", WP, OMEGA_MAX, "rad/s"),
+    ("gear.omega", WG, OMEGA_MAX, "rad/s"),
+];
+
+/// Why a state cannot belong to a gear pair: the value and its range.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum OutOfRange {
+    #[error("state component {index} = {value} is not finite")]
+    NotFinite { index: usize, value: f64 },
+    #[error("{name} = {} {unit} is outside the physical range |{name}| < {} {unit}", Num(*.value), Num(*.max))]
+    Beyond { name: &'static str, value: f64, max: f64, unit: &'static str },
+    #[error("the input-shaft twist = {} rad is outside the physical range |twist| < {} rad", Num(*.twist), Num(TWIST_MAX))]
+    ShaftTwist { twist: f64 },
+    #[error("mesh.dte = {} m is outside the physical range [{}, {}] m (teeth overlapping by 1 mm or more)", Num(*.dte), Num(*.lo), Num(*.hi))]
+    Overlap { dte: f64, lo: f64, hi: f64 },
+}
+
+/// Checks that a state can belong to a gear pair: finite, wheel centres
+/// within 0.1 m of their bearings moving slower than 1e4 m/s, speeds below
+/// 1e5 rad/s, the input shaft twisted by less than 1e6 rad, and teeth that
+/// overlap by less than 1 mm on either flank (the DTE within [-backlash -
+/// 1 mm, 1 mm + |e|]). An unstable step grows through 1e150 before it turns
+/// non-finite, or, once the teeth separate, rattles at absurd amplitudes;
+/// either is reported as diverged rather than as numbers.
+pub fn physical_range(m: &Model, y: &State) -> Result<(), OutOfRange> {
+    if let Some(index) = y.iter().position(|v| !v.is_finite()) {
+        return Err(OutOfRange::NotFinite { index, value: y[index] });
+    }
+    if let Some(&(name, i, max, unit)) = BOUNDED.iter().find(|&&(_, i, max, _)| y[i].abs() >= max) {
+        return Err(OutOfRange::Beyond { name, value: y[i], max, unit });
     }
     let p = &m.params;
+    let twist = if p.drive_mode == DriveMode::Speed { y[TIN] - y[TP] } else { y[TIN] };
+    if twist.abs() >= TWIST_MAX {
+        return Err(OutOfRange::ShaftTwist { twist });
+    }
     let e_max = p.te_mean.abs() + p.te_amplitude + 10.0 * p.te_sigma + 10.0 * p.pitch_sigma;
-    let dte = m.dte(y);
-    dte < OVERLAP_MAX + e_max && dte > -(p.backlash + OVERLAP_MAX + e_max)
+    let (dte, lo, hi) = (m.dte(y), -(p.backlash + OVERLAP_MAX + e_max), OVERLAP_MAX + e_max);
+    if dte < hi && dte > lo {
+        Ok(())
+    } else {
+        Err(OutOfRange::Overlap { dte, lo, hi })
+    }
+}
+
+/// Whether a state can belong to a gear pair ([`physical_range`]).
+fn plausible(m: &Model, y: &State) -> bool {
+    physical_range(m, y).is_ok()
 }
 
 /// A run: the model (shared), the realisation of its random sources and its
@@ -686,10 +737,10 @@ pub enum StateInvalid {
     OffGrid { t: f64, k: u64, h: f64 },
     #[error("the input ramp starts at {t_ref} s, after the current time {t} s")]
     RampAfterNow { t_ref: f64, t: f64 },
-    #[error("the grid state is outside the physical range of the model (see the divergence check)")]
-    GridState,
-    #[error("the state is outside the physical range of the model (see the divergence check)")]
-    CurrentState,
+    #[error("the grid state is outside the physical range of the model (see the divergence check): {0}")]
+    GridState(OutOfRange),
+    #[error("the state is outside the physical range of the model (see the divergence check): {0}")]
+    CurrentState(OutOfRange),
     #[error("non-finite input: {0:?}")]
     Inputs(InputRamp),
 }
@@ -714,12 +765,8 @@ pub fn check_state(m: &Model, s: &SimState) -> Result<(), StateInvalid> {
     if !s.inputs.u.is_finite() || !s.inputs.du.is_finite() || !s.inputs.t_ref.is_finite() {
         return Err(StateInvalid::Inputs(s.inputs));
     }
-    if !plausible(m, &s.y) {
-        return Err(StateInvalid::GridState);
-    }
-    if !plausible(m, &s.y_now) {
-        return Err(StateInvalid::CurrentState);
-    }
+    physical_range(m, &s.y).map_err(StateInvalid::GridState)?;
+    physical_range(m, &s.y_now).map_err(StateInvalid::CurrentState)?;
     Ok(())
 }
 

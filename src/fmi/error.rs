@@ -10,7 +10,7 @@ use super::table::FmiType;
 use super::types::Status;
 use super::uri::UriError;
 use crate::core::error::Num;
-use crate::core::integrator::StateInvalid;
+use crate::core::integrator::{OutOfRange, StateInvalid};
 use crate::core::{Inputs, ParamError, SimError};
 use std::ffi::c_int;
 
@@ -62,6 +62,8 @@ pub enum FmiError {
     InvalidParameters(ParamError),
     #[error("the initial state is not finite for these parameters and inputs: {0}")]
     InitialNotFinite(String),
+    #[error("the initial state (the static equilibrium of these parameters and inputs) cannot be a state of the gear pair: {0}; change the inputs or parameters")]
+    InitialOutOfRange(OutOfRange),
 
     // Values
     #[error("unknown value reference {0}")]

@@ -18,7 +18,7 @@ use super::log::{Cat, Logger};
 use super::machine::{Interface, Mask, ModelState};
 use super::table::{table, FmiType, Table, TIME_NAME, TIME_VR};
 use super::types::Status;
-use crate::core::integrator::{check_state, GridEnd, GRID_TOL, MAX_STEPS_PER_ADVANCE};
+use crate::core::integrator::{check_state, physical_range, GridEnd, GRID_TOL, MAX_STEPS_PER_ADVANCE};
 use crate::core::registry::{Access, Causality, Var};
 use crate::core::{Inputs, Model, Outputs, ParamSet, Params, SimState, Simulation};
 use std::ffi::c_void;
@@ -303,8 +303,17 @@ impl Instance {
         Ok(Status::OK)
     }
 
+    /// Leaves Initialization Mode once the initial state is checked: one
+    /// outside the physical range of the divergence check (an absurd
+    /// torque's static equilibrium) is refused, and the instance keeps no
+    /// run of it.
     pub fn exit_initialization_mode(&mut self) -> Result<Status, FmiError> {
         self.ensure_sim()?;
+        let sim = self.sim.as_ref().expect("an initialized instance has a run");
+        if let Err(e) = physical_range(sim.model(), sim.state_now()) {
+            self.dirty = true;
+            return Err(FmiError::InitialOutOfRange(e));
+        }
         self.s.state = self.iface.stepping();
         let (t, w) = (self.time(), self.out.pinion.omega);
         self.event(|| format!("initialized at t = {t} s, static equilibrium at pinion speed {w} rad/s"));
@@ -646,8 +655,15 @@ impl Instance {
 
     // ---- FMU state ----------------------------------------------------
 
+    /// The current state as an FMU state. Before initialization ends the
+    /// run is a cache of the settings: one outside the physical range (which
+    /// fmi2ExitInitializationMode refuses) is left out, so that every FMU
+    /// state handed out restores.
     pub fn snapshot(&self) -> Snapshot {
-        let run = if self.initialized() { self.sim.as_ref().map(|s| s.state()) } else { None };
+        let run = match &self.sim {
+            Some(s) if self.initialized() && physical_range(s.model(), s.state_now()).is_ok() => Some(s.state()),
+            _ => None,
+        };
         Snapshot::new(self.s.clone(), run)
     }
 

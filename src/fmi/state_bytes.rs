@@ -15,7 +15,7 @@
 //! | 4 + 8 n | number of parameters (u32), then every parameter as f64 bits, in table order |
 //! | 48 | inputs and input derivatives (T_in, T_load, omega_in) |
 //! | 17 | start time, stop time defined (u8), stop time |
-//! | 1 + 8 * 40 | run present (u8); t0 (absolute start), k (u64), y\[13\], t (since the start), y_now\[13\], input ramp (t_ref since the start, u\[3\], du\[3\]) |
+//! | 1 + 8 * 36 | run present (u8); t0 (absolute start), k (u64), y\[13\], t (since the start), y_now\[13\], input ramp (t_ref since the start, u\[3\], du\[3\]): 36 words of 8 bytes |
 //! | 8 | check value: FNV-1a 64 of everything before |
 //!
 //! Every f64 is stored bit-exactly, so a deserialized state replays bitwise.
@@ -321,6 +321,13 @@ mod tests {
             stop_time: Some(0.5),
         };
         Snapshot::new(settings, Some(SimState { t0: 0.0, k: 12, y, t: 2.4e-5, y_now: y, inputs: InputRamp::default() }))
+    }
+
+    #[test]
+    fn the_layout_is_the_documented_one() {
+        let b = serialize(&sample(), "{g}");
+        let np = parameters().count();
+        assert_eq!(b.len(), 8 + 4 + 8 + (2 + 3) + 1 + (4 + 8 * np) + 48 + 17 + (1 + 8 * 36) + 8);
     }
 
     #[test]
