@@ -24,7 +24,7 @@ cargo test --locked --workspace
 step "package GearPair.fmu and GearPair-fmi3.fmu"
 cargo run --release --locked -p gearpair-build --bin package-fmu -- --no-build
 
-step "valgrind: FMU life cycles that leave FMU states to fmi2FreeInstance and fmi3FreeInstance"
+step "valgrind: FMU life cycles that leave FMU states to fmi2FreeInstance and fmi3FreeInstance; 200 loads and unloads"
 if ! command -v valgrind >/dev/null 2>&1; then
   SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
   $SUDO apt-get update -qq && $SUDO apt-get install -y -qq valgrind >/dev/null
@@ -34,6 +34,10 @@ GUID=$(grep -o 'guid="[^"]*"' modelDescription/modelDescription.xml | head -1 | 
 TOKEN=$(grep -o 'instantiationToken="[^"]*"' modelDescription/modelDescription-fmi3.xml | head -1 | cut -d'"' -f2)
 valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=3 \
   target/valgrind-lifecycle target/release/libgearpair.so "$GUID" 50 "$TOKEN"
+# 200 loads and unloads (dlopen/dlclose): no block lost, and natively RSS flat within 100 kB.
+valgrind --quiet --leak-check=full --show-leak-kinds=all --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=3 \
+  target/valgrind-lifecycle target/release/libgearpair.so "$GUID" 200 "$TOKEN" reload
+target/valgrind-lifecycle target/release/libgearpair.so "$GUID" 200 "$TOKEN" reload-rss
 
 step "Python virtual environment (fmpy_tests/.venv)"
 PY=${PYTHON:-python3}

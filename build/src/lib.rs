@@ -13,7 +13,7 @@
 
 use gearpair::fmi::model_description::{model_description, XmlError, CHECKED_IN_PATH, MODEL_IDENTIFIER};
 use gearpair::fmi::model_description3::{model_description3, CHECKED_IN_PATH3};
-use gearpair::fmi::table::{markdown_table, table};
+use gearpair::fmi::table::{markdown_table, Table};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -139,7 +139,7 @@ pub fn documentation_html(model_md: Option<&str>, fmi: &str) -> String {
          <tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>start</th><th>unit</th><th>description</th></tr>\n",
     )
     .replace("FMI_VERSION", fmi);
-    for e in &table().entries {
+    for e in &Table::build().entries {
         let v = e.var;
         h.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",

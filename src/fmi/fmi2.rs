@@ -14,7 +14,7 @@ use super::intermediate::Cs3;
 use super::log::{Callback, Cat, Logger};
 use super::machine::{mask, Interface};
 use super::shared::{free_instance, get_values, serialize_fmu_state, set_debug_logging, set_values};
-use super::table::{table, FmiType};
+use super::table::{FmiType, Table};
 use super::types::*;
 use super::uri;
 use std::borrow::Cow;
@@ -48,7 +48,8 @@ fn instantiate(
     if fmu_type != fmi2CoSimulation {
         return Err((log, FmiError::FmuType(fmu_type)));
     }
-    let ours = &table().guid;
+    let table = Table::build();
+    let ours = &table.guid;
     match guid {
         None => return Err((log, FmiError::GuidNull { ours: ours.clone() })),
         Some(g) if g != ours.as_str() => return Err((log, FmiError::GuidMismatch { given: g.into_owned(), ours: ours.clone() })),
@@ -79,7 +80,7 @@ fn instantiate(
             }
         },
     };
-    let inst = Box::new(Instance::new(Interface::Fmi2, log, resource_dir, Cs3::none()));
+    let inst = Box::new(Instance::new(Interface::Fmi2, log, resource_dir, Cs3::none(), table));
     inst.event(|| format!("{F}: instance created (Co-Simulation, GUID {})", inst.guid()));
     if let Some(n) = note {
         inst.event(|| format!("{F}: {n}"));

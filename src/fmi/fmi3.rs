@@ -19,7 +19,7 @@ use super::intermediate::{self, Cs3};
 use super::log::{Callback, Cat, Logger};
 use super::machine::{mask3, Interface, ModelState};
 use super::shared::{free_instance, get_values, serialize_fmu_state, set_debug_logging, set_values};
-use super::table::{table, FmiType};
+use super::table::{FmiType, Table};
 use super::types::*;
 use std::borrow::Cow;
 use std::ffi::{c_char, CStr};
@@ -66,7 +66,8 @@ fn instantiate(req: Request, log: Logger) -> Result<Box<Instance>, (Logger, FmiE
     if req.event_mode_used {
         return Err((log, FmiError::EventModeUsed));
     }
-    let ours = &table().token;
+    let table = Table::build();
+    let ours = &table.token;
     match req.token {
         None => return Err((log, FmiError::TokenNull { ours: ours.clone() })),
         Some(g) if g != ours.as_str() => return Err((log, FmiError::TokenMismatch { given: g.into_owned(), ours: ours.clone() })),
@@ -77,7 +78,7 @@ fn instantiate(req: Request, log: Logger) -> Result<Box<Instance>, (Logger, FmiE
         Err(e) => return Err((log, e)),
     };
     let dir = resource_dir(&log, req.resources.as_deref());
-    let inst = Box::new(Instance::new(Interface::Fmi3, log, dir.clone(), cs3));
+    let inst = Box::new(Instance::new(Interface::Fmi3, log, dir.clone(), cs3, table));
     inst.event(|| format!("{F}: instance created (Co-Simulation, instantiation token {})", inst.guid()));
     if let Some(d) = dir.filter(|d| !d.is_dir()) {
         inst.event(|| format!("{F}: resourcePath '{}' is not an existing directory (GearPair needs no resources)", d.display()));

@@ -16,7 +16,7 @@ use super::error::{FmiError, IntermediateWhy};
 use super::intermediate::{Cs3, Ium};
 use super::log::{Cat, Logger};
 use super::machine::{Interface, Mask, ModelState};
-use super::table::{table, FmiType, Table, TIME_NAME, TIME_VR};
+use super::table::{self, FmiType, Table, TIME_NAME, TIME_VR};
 use super::types::Status;
 use crate::core::integrator::{check_state, physical_range, GridEnd, GRID_TOL, MAX_STEPS_PER_ADVANCE};
 use crate::core::registry::{Access, Causality, Var};
@@ -114,6 +114,9 @@ pub struct Instance {
     pub cs3: Cs3,
     /// While the intermediate-update callback runs: what the call allows.
     pub(crate) ium: Option<Ium>,
+    /// The variable table (start values, GUID, token): the instance's own,
+    /// freed with it, so that the library keeps no heap memory of its own.
+    table: Table,
     s: Settings,
     /// The run, once initialized; also the cache of the model, reused while
     /// the parameters do not change.
@@ -132,8 +135,8 @@ pub struct Instance {
 impl Instance {
     pub(crate) const MAGIC: u64 = 0x4750_494e_5354_414e; // "GPINSTAN"
 
-    /// A just-instantiated instance of interface `iface`.
-    pub fn new(iface: Interface, log: Logger, resource_dir: Option<PathBuf>, cs3: Cs3) -> Instance {
+    /// A just-instantiated instance of interface `iface` with its `table`.
+    pub fn new(iface: Interface, log: Logger, resource_dir: Option<PathBuf>, cs3: Cs3, table: Table) -> Instance {
         Instance {
             magic: Instance::MAGIC,
             log,
@@ -141,7 +144,8 @@ impl Instance {
             iface,
             cs3,
             ium: None,
-            s: Settings::instantiated(table()),
+            s: Settings::instantiated(&table),
+            table,
             sim: None,
             dirty: true,
             out: Outputs::default(),
@@ -150,8 +154,8 @@ impl Instance {
     }
 
     /// The GUID (FMI 2.0) or instantiation token (FMI 3.0) of this FMU.
-    pub fn guid(&self) -> &'static str {
-        table().token_for(self.iface)
+    pub fn guid(&self) -> &str {
+        self.table.token_for(self.iface)
     }
 
     pub fn state(&self) -> ModelState {
@@ -331,7 +335,7 @@ impl Instance {
     /// loggingOn). The run's model stays as a cache (a pure function of the
     /// parameters, reused if they are equal).
     pub fn reset(&mut self) -> Result<Status, FmiError> {
-        self.s = Settings::instantiated(table());
+        self.s = Settings::instantiated(&self.table);
         self.dirty = true;
         self.out = Outputs::default();
         self.log.reset();
@@ -355,12 +359,12 @@ impl Instance {
                 _ => Err(FmiError::WrongType { vr, name: TIME_NAME, is: FmiType::Float64, asked }),
             };
         }
-        let e = table().get(vr).ok_or(FmiError::UnknownVr(vr))?;
-        let is = FmiType::of_in(e.var.kind, self.iface);
+        let v = table::var(vr).ok_or(FmiError::UnknownVr(vr))?;
+        let is = FmiType::of_in(v.kind, self.iface);
         if is != asked {
-            return Err(FmiError::WrongType { vr, name: e.var.name, is, asked });
+            return Err(FmiError::WrongType { vr, name: v.name, is, asked });
         }
-        Ok(Target::Var(e.var))
+        Ok(Target::Var(v))
     }
 
     /// Inside the intermediate-update callback: whether the host may read `vr`.
@@ -784,9 +788,8 @@ impl Instance {
 
     /// The bytes of the FMU state `p` (one of this instance's).
     pub fn serialized(&mut self, p: *mut c_void) -> Result<Vec<u8>, FmiError> {
-        let guid = self.guid();
-        let s = self.fmu_state(p as *const Snapshot).ok_or(FmiError::NotAnFmuState)?;
-        Ok(super::state_bytes::serialize(s, guid))
+        let s = self.states.iter().find(|b| std::ptr::eq(&***b, p as *const Snapshot)).ok_or(FmiError::NotAnFmuState)?;
+        Ok(super::state_bytes::serialize(s, self.guid()))
     }
 
     /// fmi2DeSerializeFMUstate, fmi3DeserializeFMUState: the bytes are

@@ -86,8 +86,8 @@ impl Cs3 {
         for (index, &vr) in required.iter().enumerate() {
             let ok = of(Causality::Input).chain(of(Causality::Output)).any(|v| v.vr == vr);
             if !ok {
-                let why = match crate::fmi::table::table().get(vr) {
-                    Some(e) => format!("'{}' is a parameter; only inputs and outputs have intermediateUpdate = true", e.var.name),
+                let why = match crate::fmi::table::var(vr) {
+                    Some(v) => format!("'{}' is a parameter; only inputs and outputs have intermediateUpdate = true", v.name),
                     None => "no variable has this value reference (inputs and outputs have intermediateUpdate = true)".to_string(),
                 };
                 return Err(FmiError::RequiredIntermediate { index, vr, why });

@@ -7,7 +7,8 @@
 //! - [`types`]: the C types of fmi2TypesPlatform.h / fmi2FunctionTypes.h
 //!   and fmi3PlatformTypes.h / fmi3FunctionTypes.h;
 //! - [`table`]: the core's registry seen through FMI (value references,
-//!   start values, GUID), built once per process;
+//!   start values, GUID): the lookup by value reference built at compile
+//!   time, the rest by each instance;
 //! - [`machine`]: the two state machines' states and every function's allowed states;
 //! - [`boundary`]: THE C-boundary construct (pointer checks, state mask,
 //!   panic boundary, the one error path);
@@ -22,8 +23,9 @@
 //!   fmi3DoStep's intermediate update and early return;
 //! - [`shared`]: the bodies the `fmi2*` and `fmi3*` functions share.
 //!
-//! There is no global mutable state: everything lives in the instance; the
-//! table is computed once and never changes.
+//! There is no global mutable state and no heap memory outside the
+//! instances: everything lives in the instance, its variable table
+//! included; the lookup by value reference is a compile-time constant.
 
 pub mod boundary;
 pub mod error;

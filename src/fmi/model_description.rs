@@ -9,7 +9,7 @@
 //! [`Version`]'s own parts) and a variable's attributes ([`VarTexts`]).
 
 use super::log::CATEGORIES;
-use super::table::{causality_name, table, variability_name, Entry, Initial, Table};
+use super::table::{causality_name, variability_name, Entry, Initial, Table};
 use crate::core::registry::{Causality, Kind};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 use quick_xml::Writer;
@@ -134,7 +134,8 @@ pub(crate) fn root(w: &mut W, fmi_version: &str, identity: (&str, &str), source:
 /// The text of a modelDescription.xml: the units checked, the parts in
 /// order, a final newline.
 pub(crate) fn document(v: &Version) -> Result<String, XmlError> {
-    let t = table();
+    let table = Table::build();
+    let t = &table;
     check_units(t)?;
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;

@@ -3,14 +3,15 @@
 //! with what FMI adds to it (the `initial` attribute, start values, the
 //! lookup by value reference, the FMI types, the FMI 2.0 GUID and the FMI
 //! 3.0 instantiation token, and FMI 3.0's independent variable `time`).
-//! Built once per process, on the first instantiation ([`table`]), and
-//! shared by every instance: the computed start value of `T_load` takes a
-//! model (about 1 ms).
+//! The lookup by value reference ([`var`]) is built at compile time; the
+//! rest ([`Table::build`]: start values, GUID, token) by each instance that
+//! needs it, which owns it and frees it with itself (the computed start value
+//! of `T_load` takes a model, about 1 ms). So the library holds no heap
+//! memory of its own: none is left once the last instance is freed.
 
 use super::machine::Interface;
 use crate::core::registry::{self, Access, Causality, Kind, Var, VARIABLES};
 use crate::core::{Inputs, ParamSet};
-use std::sync::OnceLock;
 
 /// The FMI types a getter or setter can ask for: FMI 2.0's four and FMI
 /// 3.0's fourteen (GearPair's variables are Real/Float64, Integer/Int32 and
@@ -76,7 +77,7 @@ impl FmiType {
 }
 
 /// FMI 3.0's independent variable `time` (causality independent): value
-/// reference 0, which the registry leaves free (checked by [`Table::build`]).
+/// reference 0, which the registry leaves free (checked at compile time, [`INDEX`]).
 pub const TIME_VR: u32 = 0;
 /// Its name.
 pub const TIME_NAME: &str = "time";
@@ -144,24 +145,55 @@ impl Entry {
     }
 }
 
-/// The table with a lookup by value reference.
+/// The largest value reference of the registry.
+const MAX_VR: usize = {
+    let mut max = 0;
+    let mut i = 0;
+    while i < VARIABLES.len() {
+        if VARIABLES[i].vr as usize > max {
+            max = VARIABLES[i].vr as usize;
+        }
+        i += 1;
+    }
+    max
+};
+
+/// Position + 1 in [`VARIABLES`] of each value reference (0: none), built
+/// at compile time: a value reference used twice, or FMI 3.0's `time`
+/// ([`TIME_VR`]) used by a variable, does not compile.
+static INDEX: [u8; MAX_VR + 1] = {
+    let mut index = [0u8; MAX_VR + 1];
+    let mut i = 0;
+    assert!(VARIABLES.len() < u8::MAX as usize, "more variables than the index holds");
+    while i < VARIABLES.len() {
+        let vr = VARIABLES[i].vr as usize;
+        assert!(vr != TIME_VR as usize, "a variable uses value reference 0, FMI 3.0's time");
+        assert!(index[vr] == 0, "a value reference is used twice");
+        index[vr] = (i + 1) as u8;
+        i += 1;
+    }
+    index
+};
+
+/// The registry's variable with value reference `vr`.
+#[inline]
+pub fn var(vr: u32) -> Option<&'static Var> {
+    match INDEX.get(vr as usize) {
+        Some(&i) if i > 0 => Some(&VARIABLES[i as usize - 1]),
+        _ => None,
+    }
+}
+
+/// The table: the variables with their start values, GUID and token.
 pub struct Table {
     /// ModelVariables order: the registry's (inputs, outputs, parameters).
     pub entries: Vec<Entry>,
-    /// Position + 1 in `entries` of each value reference (0: none).
-    index: Vec<u16>,
     /// The inputs' start values.
     pub start_inputs: Inputs,
     /// The FMI 2.0 GUID (see [`guid_of`]).
     pub guid: String,
     /// The FMI 3.0 instantiation token (see [`token_of`]).
     pub token: String,
-}
-
-/// The table, built on first use and shared by every instance.
-pub fn table() -> &'static Table {
-    static TABLE: OnceLock<Table> = OnceLock::new();
-    TABLE.get_or_init(Table::build)
 }
 
 impl Table {
@@ -188,16 +220,9 @@ impl Table {
                 Entry { var, start }
             })
             .collect();
-        let max_vr = entries.iter().map(|e| e.var.vr).max().unwrap_or(0) as usize;
-        let mut index = vec![0u16; max_vr + 1];
-        for (i, e) in entries.iter().enumerate() {
-            assert!(e.var.vr != TIME_VR, "value reference {TIME_VR} is FMI 3.0's time, not '{}'", e.var.name);
-            assert!(index[e.var.vr as usize] == 0, "value reference {} used twice", e.var.vr);
-            index[e.var.vr as usize] = (i + 1) as u16;
-        }
         let guid = guid_of(&entries);
         let token = token_of(&entries);
-        Table { entries, index, start_inputs, guid, token }
+        Table { entries, start_inputs, guid, token }
     }
 
     /// The FMI 2.0 GUID or the FMI 3.0 instantiation token.
@@ -211,7 +236,7 @@ impl Table {
     /// The variable with value reference `vr`.
     #[inline]
     pub fn get(&self, vr: u32) -> Option<&Entry> {
-        match self.index.get(vr as usize) {
+        match INDEX.get(vr as usize) {
             Some(&i) if i > 0 => Some(&self.entries[i as usize - 1]),
             _ => None,
         }
@@ -294,7 +319,7 @@ pub(crate) fn variability_name(v: registry::Variability) -> &'static str {
 /// documentation): name, value reference, type, causality, variability,
 /// start, unit, description.
 pub fn markdown_table() -> String {
-    let t = table();
+    let t = Table::build();
     let mut s =
         String::from("| name | vr | type | causality | variability | start | unit | description |\n|---|---|---|---|---|---|---|---|\n");
     for e in &t.entries {

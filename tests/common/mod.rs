@@ -280,9 +280,11 @@ pub fn lib() -> &'static Lib {
     })
 }
 
-/// The variable table (built once per process, as in the FMU).
+/// The variable table, built once per test process (the FMU builds one per
+/// instance).
 pub fn table() -> &'static gearpair::fmi::table::Table {
-    gearpair::fmi::table::table()
+    static TABLE: OnceLock<gearpair::fmi::table::Table> = OnceLock::new();
+    TABLE.get_or_init(gearpair::fmi::table::Table::build)
 }
 
 /// The value reference of `name`, from the registry.

@@ -12,10 +12,19 @@
  * token) each cycle does the same through the fmi3 functions too, with an
  * intermediate-update callback that reads an output, sets an input and
  * requests an early return. Exits 1 when a call answers otherwise than
- * expected. */
+ * expected.
+ *
+ * With TOKEN and "reload" (issue 17) each of the CYCLES cycles loads the
+ * library with dlopen, makes both life cycles and unloads it with dlclose,
+ * for valgrind to find no block lost (the library keeps no heap memory once
+ * the last instance is freed). With "reload-rss" instead, run natively (under
+ * valgrind the RSS is valgrind's), the same cycles exit 1 when the RSS after
+ * the last cycle exceeds the RSS after the tenth by more than 100 kB. */
 #include <dlfcn.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 typedef void *Comp;
 typedef int (*Setup)(Comp, int, double, double, int, double);
@@ -176,17 +185,75 @@ static int fmi2_cycle(void *h, const char *guid) {
     return 0;
 }
 
+/* The resident set size of this process [kB] (/proc/self/statm). */
+static long rss_kb(void) {
+    long pages = 0, resident = 0;
+    FILE *f = fopen("/proc/self/statm", "r");
+    if (!f || fscanf(f, "%ld %ld", &pages, &resident) != 2) {
+        if (f) fclose(f);
+        return -1;
+    }
+    fclose(f);
+    return resident * (sysconf(_SC_PAGESIZE) / 1024);
+}
+
+/* One load of the library: its fmi2 and fmi3 life cycles, then dlclose. */
+static int load_cycle(const char *lib, const char *guid, const char *token) {
+    void *h = dlopen(lib, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+        fprintf(stderr, "dlopen: %s\n", dlerror());
+        return 1;
+    }
+    if (fmi2_cycle(h, guid) || fmi3_cycle(h, token)) return 1;
+    if (dlclose(h)) {
+        fprintf(stderr, "dlclose: %s\n", dlerror());
+        return 1;
+    }
+    return 0;
+}
+
+/* CYCLES loads and unloads of the library (issue 17): the RSS after them
+ * stays within MAX_GROWTH_KB of the RSS after the first WARM_UP. */
+#define WARM_UP 10
+#define MAX_GROWTH_KB 100
+static int reload(const char *lib, const char *guid, const char *token, int cycles, int check_rss) {
+    long rss0 = -1;
+    for (int i = 0; i < cycles; i++) {
+        if (load_cycle(lib, guid, token)) return 1;
+        if (i + 1 == WARM_UP) rss0 = rss_kb();
+    }
+    long rss1 = rss_kb();
+    printf("%d loads and unloads: RSS %ld kB after %d, %ld kB after %d\n", cycles, rss0, WARM_UP, rss1, cycles);
+    if (check_rss && (rss0 < 0 || rss1 < 0 || rss1 - rss0 > MAX_GROWTH_KB)) {
+        fprintf(stderr, "RSS grew by %ld kB over %d loads (at most %d kB)\n", rss1 - rss0, cycles - WARM_UP, MAX_GROWTH_KB);
+        return 1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv) {
     if (argc < 4) {
-        fprintf(stderr, "usage: lifecycle LIB GUID CYCLES\n");
+        fprintf(stderr, "usage: lifecycle LIB GUID CYCLES [TOKEN [reload | reload-rss]]\n");
         return 2;
+    }
+    int cycles = atoi(argv[3]);
+    if (argc > 5) {
+        int check_rss = !strcmp(argv[5], "reload-rss");
+        if (!check_rss && strcmp(argv[5], "reload")) {
+            fprintf(stderr, "unknown mode %s (reload or reload-rss)\n", argv[5]);
+            return 2;
+        }
+        if (cycles <= WARM_UP) {
+            fprintf(stderr, "%s needs more than %d cycles\n", argv[5], WARM_UP);
+            return 2;
+        }
+        return reload(argv[1], argv[2], argv[4], cycles, check_rss);
     }
     void *h = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (!h) {
         fprintf(stderr, "dlopen: %s\n", dlerror());
         return 2;
     }
-    int cycles = atoi(argv[3]);
     for (int i = 0; i < cycles; i++) {
         if (fmi2_cycle(h, argv[2])) return 1;
     }
