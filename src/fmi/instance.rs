@@ -660,12 +660,12 @@ impl Instance {
     // ---- FMU state ----------------------------------------------------
 
     /// The current state as an FMU state. Before initialization ends the
-    /// run is a cache of the settings: one outside the physical range (which
-    /// fmi2ExitInitializationMode refuses) is left out, so that every FMU
-    /// state handed out restores.
+    /// run is a cache of the settings: one that setting the state would
+    /// refuse (outside the physical range, which fmi2ExitInitializationMode
+    /// refuses too) is left out, so that every FMU state handed out restores.
     pub fn snapshot(&self) -> Snapshot {
         let run = match &self.sim {
-            Some(s) if self.initialized() && physical_range(s.model(), s.state_now()).is_ok() => Some(s.state()),
+            Some(s) if self.initialized() && check_state(s.model(), &s.state()).is_ok() => Some(s.state()),
             _ => None,
         };
         Snapshot::new(self.s.clone(), run)

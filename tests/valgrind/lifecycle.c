@@ -223,7 +223,8 @@ static int reload(const char *lib, const char *guid, const char *token, int cycl
         if (i + 1 == WARM_UP) rss0 = rss_kb();
     }
     long rss1 = rss_kb();
-    printf("%d loads and unloads: RSS %ld kB after %d, %ld kB after %d\n", cycles, rss0, WARM_UP, rss1, cycles);
+    printf("%d loads and unloads: RSS %ld kB after %d, %ld kB after %d%s\n", cycles, rss0, WARM_UP, rss1, cycles,
+           check_rss ? "" : " (not checked: under valgrind it is valgrind's)");
     if (check_rss && (rss0 < 0 || rss1 < 0 || rss1 - rss0 > MAX_GROWTH_KB)) {
         fprintf(stderr, "RSS grew by %ld kB over %d loads (at most %d kB)\n", rss1 - rss0, cycles - WARM_UP, MAX_GROWTH_KB);
         return 1;
