@@ -161,11 +161,11 @@ fn the_communication_point_tolerance_is_solver_h_over_100() {
 }
 
 #[test]
-fn offsets_at_the_edge_of_the_tolerance_step_from_the_fmus_time() {
+fn offsets_at_the_edge_of_the_tolerance_end_at_the_hosts_end() {
     // Every point that passes the check leads to a successful step: a point
     // just below the FMU's time with a step shorter than the gap is a step of
-    // no length (its end is the FMU's time); a point just above steps from
-    // the FMU's own time.
+    // no length (its end is before the FMU's time); a point 0.9 tol early
+    // steps to the host's end, the grid point within tol of it.
     let fmu = deterministic("edge", 0.0);
     assert_eq!(fmu.step(0.0, 1e-4), OK);
     let before = fmu.snapshot_bits();
@@ -293,6 +293,14 @@ fn deserialized_states_are_checked_and_leave_the_instance_untouched() {
         ),
         ("outside the physical range", Box::new(move |b| put_f64(b, l.y, 1e300))),
         ("outside the physical range", Box::new(move |b| put_f64(b, l.y + 8 * 14, 1e300))),
+        // A velocity and the input-shaft angle (issue 17), in the grid state and the current one.
+        ("pinion.vx = 1e300 m/s is outside the physical range |pinion.vx| < 10000 m/s", Box::new(move |b| put_f64(b, l.y + 8 * 6, 1e300))),
+        ("gear.vy = -1e300 m/s is outside the physical range", Box::new(move |b| put_f64(b, l.y + 8 * (14 + 10), -1e300))),
+        (
+            "input-shaft twist = 1e300 rad is outside the physical range |twist| < 1000000 rad",
+            Box::new(move |b| put_f64(b, l.y + 8 * 12, 1e300)),
+        ),
+        ("input-shaft twist = 1e300 rad", Box::new(move |b| put_f64(b, l.y + 8 * (14 + 12), 1e300))),
         ("its run started at 1e300 s", Box::new(move |b| put_f64(b, l.t0, 1e300))),
         ("is outside", Box::new(move |b| put_f64(b, l.params, 5.0))), // geometry.module 5 m
     ];

@@ -41,7 +41,7 @@ fi
 step "package GearPair.fmu and GearPair-fmi3.fmu for every platform (linux64, win64, aarch64-linux)"
 cargo run --release --locked -p gearpair-build --bin package-fmu -- --all-platforms
 
-step "valgrind: FMU life cycles that leave FMU states to fmi2FreeInstance and fmi3FreeInstance"
+step "valgrind: FMU life cycles that leave FMU states to fmi2FreeInstance and fmi3FreeInstance; 200 loads and unloads"
 if ! command -v valgrind >/dev/null 2>&1; then
   SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
   $SUDO apt-get update -qq && $SUDO apt-get install -y -qq valgrind >/dev/null
@@ -51,6 +51,10 @@ GUID=$(grep -o 'guid="[^"]*"' modelDescription/modelDescription.xml | head -1 | 
 TOKEN=$(grep -o 'instantiationToken="[^"]*"' modelDescription/modelDescription-fmi3.xml | head -1 | cut -d'"' -f2)
 valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=3 \
   target/valgrind-lifecycle target/release/libgearpair.so "$GUID" 50 "$TOKEN"
+# 200 loads and unloads (dlopen/dlclose): no block lost, and natively RSS flat within 100 kB.
+valgrind --quiet --leak-check=full --show-leak-kinds=all --errors-for-leak-kinds=definite,indirect,possible --error-exitcode=3 \
+  target/valgrind-lifecycle target/release/libgearpair.so "$GUID" 200 "$TOKEN" reload
+target/valgrind-lifecycle target/release/libgearpair.so "$GUID" 200 "$TOKEN" reload-rss
 
 step "cross-platform hosts: win64 under wine, aarch64 under qemu, bitwise against linux64"
 CROSS_REQUIRE_ALL=1 bash tests/cross/run.sh GearPair.fmu GearPair-fmi3.fmu

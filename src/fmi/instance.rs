@@ -16,9 +16,9 @@ use super::error::{FmiError, IntermediateWhy};
 use super::intermediate::{Cs3, Ium};
 use super::log::{Cat, Logger};
 use super::machine::{Interface, Mask, ModelState};
-use super::table::{table, FmiType, Table, TIME_NAME, TIME_VR};
+use super::table::{self, FmiType, Table, TIME_NAME, TIME_VR};
 use super::types::Status;
-use crate::core::integrator::{check_state, GRID_TOL, MAX_STEPS_PER_ADVANCE};
+use crate::core::integrator::{check_state, physical_range, GridEnd, GRID_TOL, MAX_STEPS_PER_ADVANCE};
 use crate::core::registry::{Access, Causality, Var};
 use crate::core::{Inputs, Model, Outputs, ParamSet, Params, SimState, Simulation};
 use std::ffi::c_void;
@@ -114,6 +114,9 @@ pub struct Instance {
     pub cs3: Cs3,
     /// While the intermediate-update callback runs: what the call allows.
     pub(crate) ium: Option<Ium>,
+    /// The variable table (start values, GUID, token): the instance's own,
+    /// freed with it, so that the library keeps no heap memory of its own.
+    table: Table,
     s: Settings,
     /// The run, once initialized; also the cache of the model, reused while
     /// the parameters do not change.
@@ -132,8 +135,8 @@ pub struct Instance {
 impl Instance {
     pub(crate) const MAGIC: u64 = 0x4750_494e_5354_414e; // "GPINSTAN"
 
-    /// A just-instantiated instance of interface `iface`.
-    pub fn new(iface: Interface, log: Logger, resource_dir: Option<PathBuf>, cs3: Cs3) -> Instance {
+    /// A just-instantiated instance of interface `iface` with its `table`.
+    pub fn new(iface: Interface, log: Logger, resource_dir: Option<PathBuf>, cs3: Cs3, table: Table) -> Instance {
         Instance {
             magic: Instance::MAGIC,
             log,
@@ -141,7 +144,8 @@ impl Instance {
             iface,
             cs3,
             ium: None,
-            s: Settings::instantiated(table()),
+            s: Settings::instantiated(&table),
+            table,
             sim: None,
             dirty: true,
             out: Outputs::default(),
@@ -150,8 +154,8 @@ impl Instance {
     }
 
     /// The GUID (FMI 2.0) or instantiation token (FMI 3.0) of this FMU.
-    pub fn guid(&self) -> &'static str {
-        table().token_for(self.iface)
+    pub fn guid(&self) -> &str {
+        self.table.token_for(self.iface)
     }
 
     pub fn state(&self) -> ModelState {
@@ -303,8 +307,17 @@ impl Instance {
         Ok(Status::OK)
     }
 
+    /// Leaves Initialization Mode once the initial state is checked: one
+    /// outside the physical range of the divergence check (an absurd
+    /// torque's static equilibrium) is refused, and the instance keeps no
+    /// run of it.
     pub fn exit_initialization_mode(&mut self) -> Result<Status, FmiError> {
         self.ensure_sim()?;
+        let sim = self.sim.as_ref().expect("an initialized instance has a run");
+        if let Err(e) = physical_range(sim.model(), sim.state_now()) {
+            self.dirty = true;
+            return Err(FmiError::InitialOutOfRange(e));
+        }
         self.s.state = self.iface.stepping();
         let (t, w) = (self.time(), self.out.pinion.omega);
         self.event(|| format!("initialized at t = {t} s, static equilibrium at pinion speed {w} rad/s"));
@@ -322,7 +335,7 @@ impl Instance {
     /// loggingOn). The run's model stays as a cache (a pure function of the
     /// parameters, reused if they are equal).
     pub fn reset(&mut self) -> Result<Status, FmiError> {
-        self.s = Settings::instantiated(table());
+        self.s = Settings::instantiated(&self.table);
         self.dirty = true;
         self.out = Outputs::default();
         self.log.reset();
@@ -346,12 +359,12 @@ impl Instance {
                 _ => Err(FmiError::WrongType { vr, name: TIME_NAME, is: FmiType::Float64, asked }),
             };
         }
-        let e = table().get(vr).ok_or(FmiError::UnknownVr(vr))?;
-        let is = FmiType::of_in(e.var.kind, self.iface);
+        let v = table::var(vr).ok_or(FmiError::UnknownVr(vr))?;
+        let is = FmiType::of_in(v.kind, self.iface);
         if is != asked {
-            return Err(FmiError::WrongType { vr, name: e.var.name, is, asked });
+            return Err(FmiError::WrongType { vr, name: v.name, is, asked });
         }
-        Ok(Target::Var(e.var))
+        Ok(Target::Var(v))
     }
 
     /// Inside the intermediate-update callback: whether the host may read `vr`.
@@ -556,10 +569,11 @@ impl Instance {
     // ---- stepping -----------------------------------------------------
 
     /// Checks a step of length `h` from the host's `t_c`, which must match
-    /// the FMU's time within [`time_tol`]; returns its end as a time since
-    /// the start. The work is bounded (`MAX_STEPS_PER_ADVANCE`), the end
-    /// resolvable and not past the stop time, the inputs finite up to it.
-    pub(crate) fn plan_step(&self, t_c: f64, h: f64) -> Result<f64, FmiError> {
+    /// the FMU's time within [`time_tol`], and returns where it ends
+    /// ([`Instance::step_end`]; None: a step of no length). The work is
+    /// bounded (`MAX_STEPS_PER_ADVANCE`), the end resolvable and not past the
+    /// stop time, the inputs finite up to it.
+    pub(crate) fn plan_step(&self, t_c: f64, h: f64) -> Result<Option<GridEnd>, FmiError> {
         let tol = time_tol(&self.s.params.params);
         let t = self.time();
         if !t_c.is_finite() || (t_c - t).abs() > tol {
@@ -568,14 +582,14 @@ impl Instance {
         if !h.is_finite() || h <= 0.0 {
             return Err(FmiError::StepSize(h));
         }
+        let Some(end) = self.step_end(t_c, h) else { return Ok(None) };
         let sim = self.sim.as_ref().expect("an initialized instance has a run");
-        let tau = sim.time() + h;
-        let steps = sim.steps_to(tau);
+        let steps = end.k.saturating_sub(sim.grid_index());
         if steps > MAX_STEPS_PER_ADVANCE {
             let fmi = self.iface.prefix();
             return Err(FmiError::StepTooLong { size: h, steps, max: MAX_STEPS_PER_ADVANCE, h: sim.model().params.h, fmi });
         }
-        let target = sim.start_time() + tau;
+        let target = sim.start_time() + end.tau;
         resolvable("the step's end", target, tol)?;
         if let Some(stop) = self.s.stop_time {
             if target > stop + tol {
@@ -583,27 +597,48 @@ impl Instance {
             }
         }
         let ramp = sim.inputs();
-        if !ramp.at(tau).is_finite() {
-            return Err(FmiError::InputsNotFinite { at: target, u: ramp.at(tau) });
+        if !ramp.at(end.tau).is_finite() {
+            return Err(FmiError::InputsNotFinite { at: target, u: ramp.at(end.tau) });
         }
-        Ok(tau)
+        Ok(Some(end))
+    }
+
+    /// Where the step of length `h` from the host's `t_c` ends: at the
+    /// host's end t_c + h (as a time since the start: the FMU's time plus h
+    /// plus the host's offset t_c - time, so that no offset survives the
+    /// step), or at the grid point within [`time_tol`] of it when that grid
+    /// point is after the FMU's time. None when that end is not after the
+    /// FMU's time beyond rounding (4 ulps): a step of no length.
+    fn step_end(&self, t_c: f64, h: f64) -> Option<GridEnd> {
+        let sim = self.sim.as_ref().expect("an initialized instance has a run");
+        let (now, grid_h) = (sim.time(), sim.model().params.h);
+        let t = sim.start_time() + now;
+        let ahead = h + (t_c - t);
+        let rounding = 4.0 * spacing(t.abs().max(now.abs()).max((t_c + h).abs()));
+        if ahead <= rounding {
+            return None;
+        }
+        let tau = (now + h) + (t_c - t);
+        let snapped = GridEnd::snapped(tau, grid_h);
+        let end = if snapped.on_grid && snapped.tau <= now { GridEnd::exact(tau, grid_h) } else { snapped };
+        (end.tau > now).then_some(end)
     }
 
     /// fmi2DoStep, and fmi3DoStep without an intermediate-update callback:
-    /// the step of length `h` from the FMU's time ([`Instance::plan_step`]);
-    /// its end within the tolerance of a grid point is the grid point. A
-    /// refused or failed step changes nothing.
+    /// the step from the host's `t_c` by `h` to its end ([`Instance::plan_step`]);
+    /// a step of no length changes nothing. A refused or failed step changes nothing.
     pub fn do_step(&mut self, t_c: f64, h: f64) -> Result<Status, FmiError> {
-        let tau = self.plan_step(t_c, h)?;
-        self.advance_to(tau)?;
+        if let Some(end) = self.plan_step(t_c, h)? {
+            self.advance_to(end)?;
+        }
         Ok(Status::OK)
     }
 
-    /// Advances the run to the time since the start `tau` [s] with the
-    /// outputs there; on an error the run and the outputs stay as they were.
-    pub(crate) fn advance_to(&mut self, tau: f64) -> Result<(), FmiError> {
+    /// Advances the run to `end` with the outputs there; on an error the
+    /// run and the outputs stay as they were.
+    pub(crate) fn advance_to(&mut self, end: GridEnd) -> Result<(), FmiError> {
         let sim = self.sim.as_mut().expect("an initialized instance has a run");
-        sim.advance_to_outputs(tau, &mut self.out)?;
+        sim.advance_to_end_outputs(end, &mut self.out)?;
         Ok(())
     }
 
@@ -624,8 +659,15 @@ impl Instance {
 
     // ---- FMU state ----------------------------------------------------
 
+    /// The current state as an FMU state. Before initialization ends the
+    /// run is a cache of the settings: one that setting the state would
+    /// refuse (outside the physical range, which fmi2ExitInitializationMode
+    /// refuses too) is left out, so that every FMU state handed out restores.
     pub fn snapshot(&self) -> Snapshot {
-        let run = if self.initialized() { self.sim.as_ref().map(|s| s.state()) } else { None };
+        let run = match &self.sim {
+            Some(s) if self.initialized() && check_state(s.model(), &s.state()).is_ok() => Some(s.state()),
+            _ => None,
+        };
         Snapshot::new(self.s.clone(), run)
     }
 
@@ -746,9 +788,8 @@ impl Instance {
 
     /// The bytes of the FMU state `p` (one of this instance's).
     pub fn serialized(&mut self, p: *mut c_void) -> Result<Vec<u8>, FmiError> {
-        let guid = self.guid();
-        let s = self.fmu_state(p as *const Snapshot).ok_or(FmiError::NotAnFmuState)?;
-        Ok(super::state_bytes::serialize(s, guid))
+        let s = self.states.iter().find(|b| std::ptr::eq(&***b, p as *const Snapshot)).ok_or(FmiError::NotAnFmuState)?;
+        Ok(super::state_bytes::serialize(s, self.guid()))
     }
 
     /// fmi2DeSerializeFMUstate, fmi3DeserializeFMUState: the bytes are

@@ -175,7 +175,10 @@ fn step_study_finds_the_papers_step_unusable() {
     let fine = st.rows.iter().find(|r| r.h == 5e-6).unwrap();
     assert!(fine.diverged.is_none() && fine.rel_error < 0.05, "{fine:?}");
     let paper = st.rows.iter().find(|r| r.h == 1.5e-4).unwrap();
-    assert!(paper.diverged.is_some() || paper.rel_error > 1.0, "0.15 ms should diverge or be off by more than the DTE fluctuation: {paper:?}");
+    assert!(
+        paper.diverged.is_some() || paper.rel_error > 1.0,
+        "0.15 ms should diverge or be off by more than the DTE fluctuation: {paper:?}"
+    );
     assert!(st.rk4_linear_limit < 1.5e-4, "linear limit {}", st.rk4_linear_limit);
     if let Some((lo, hi)) = st.limit_bracket {
         assert!(lo >= 5e-6 && hi <= 1.5e-4 && lo < hi);

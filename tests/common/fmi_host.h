@@ -110,6 +110,15 @@ static FmiLib fmi_open(const char *path) {
     return h;
 }
 
+/* Unloads a library fmi_open loaded; 0 when it could. */
+static int fmi_close(FmiLib h) {
+#ifdef _WIN32
+    return FreeLibrary(h) ? 0 : 1;
+#else
+    return dlclose(h) ? 1 : 0;
+#endif
+}
+
 /* The exported function name of h; exits 2 when it is missing. */
 static void *fmi_sym(FmiLib h, const char *name) {
 #ifdef _WIN32
