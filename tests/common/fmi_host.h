@@ -111,7 +111,7 @@ static FmiLib fmi_open(const char *path) {
 }
 
 /* Unloads a library fmi_open loaded; 0 when it could. */
-static int fmi_close(FmiLib h) {
+static inline int fmi_close(FmiLib h) {
 #ifdef _WIN32
     return FreeLibrary(h) ? 0 : 1;
 #else
