@@ -30,7 +30,7 @@ use convert::{chosen_outputs, param_set, schedule, signals, study_dict, typed, v
 use error::Error;
 use gearpair::core::registry::{self, Access, Causality, Key, Kind, Var};
 use gearpair::core::{Inputs, Model, ParamSet, T_IN_RATED};
-use gearpair_study::report::write_report;
+use gearpair_study::report::{write_report, NoFigures};
 use gearpair_study::run::study_inputs;
 use gearpair_study::settings::{finite, run_length, Naming::Keyword, Setting};
 use gearpair_study::simulate::{Rows, Signal};
@@ -310,7 +310,7 @@ fn study<'py>(
         Err(e) => return Err(raised.take().unwrap_or_else(|| Error::Study(e).into())),
     };
     if let Some(dir) = out {
-        py.detach(|| write_report(&dir, &res, &command)).map_err(|e| Error::Study(e.into()))?;
+        py.detach(|| write_report(&dir, &res, &command, &NoFigures)).map_err(|e| Error::Study(e.into()))?;
     }
     study_dict(py, &res)
 }

@@ -10,6 +10,7 @@ use crate::runner::{Raised, SubmitSweep};
 use gearpair::core::ParamSet;
 use gearpair_study::iso::{Deviations, IsoResonance};
 use gearpair_study::report::sweep::{curve_columns, write_sweep, Values};
+use gearpair_study::report::NoFigures;
 use gearpair_study::sweep::linear::Modes;
 use gearpair_study::sweep::point::METRICS;
 use gearpair_study::sweep::{
@@ -143,7 +144,7 @@ pub fn sweep<'py>(
     let res = run(py, &p, spec, progress, submit)?;
     if let Some(dir) = out {
         let command = command.unwrap_or_else(|| "gearpair.sweep(...) (Python)".to_string());
-        py.detach(|| write_sweep(&dir, &res, &command)).map_err(|e| Error::Study(e.into()))?;
+        py.detach(|| write_sweep(&dir, &res, &command, &NoFigures)).map_err(|e| Error::Study(e.into()))?;
     }
     sweep_dict(py, &res)
 }

@@ -1,9 +1,11 @@
 //! The paper's study (sections 4 and 5, Tables 3-5) on the GearPair physics
 //! core: cases A-D by Monte Carlo over realisations, standard deviations of
 //! the accelerations with confidence intervals, Welch spectra with the mesh
-//! harmonics, sidebands and noise floor read out, phase portraits, figures
-//! and a report; a step-size study of the RK4 integrator; and the `gearpair`
-//! command line (src/main.rs).
+//! harmonics, sidebands and noise floor read out, phase portraits and a
+//! report; a step-size study of the RK4 integrator; the speed sweep. The
+//! `gearpair` command line and the figures are the crate gearpair-cli
+//! (cli/); this library, which the Python package links, carries no
+//! command-line, terminal, plotting or packaging crate.
 //!
 //! Cases (each a transformation of the parameters, [`Case::apply`]):
 //! - B: deterministic transmission error only (te, friction, contact random off);
@@ -18,11 +20,10 @@
 pub mod cases;
 pub mod config;
 pub mod error;
-pub mod figures;
-pub mod figures_sweep;
 pub mod info;
 pub mod iso;
 pub mod paramfile;
+pub mod progress;
 pub mod report;
 pub mod run;
 pub mod seed_equations;

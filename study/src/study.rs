@@ -1,13 +1,13 @@
 //! Running the study: every case over realisations (a model per case,
 //! shared by its realisations), the sensitivity scan and the step study.
 
+use crate::progress::{self, Progress};
 use crate::run::{dynamic_load_torque, run_realisation, RunSpec, RunStats, Snippet};
 use crate::signal::{self, Estimate, Psd};
 use crate::step::{self, StepSpec, StepStudy};
 use crate::{Case, StudyConfig, StudyError};
 use gearpair::core::registry::Key;
 use gearpair::core::{FrictionDirection, Model, ParamSet, Params};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::sync::Arc;
 use std::time::Instant;
@@ -111,15 +111,6 @@ impl StudyResult {
     }
 }
 
-fn progress_bar(enabled: bool, len: u64) -> ProgressBar {
-    let target = if enabled { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
-    let pb = ProgressBar::with_draw_target(Some(len), target);
-    if let Ok(style) = ProgressStyle::with_template("{prefix:>8} [{elapsed_precise}] {bar:40} {pos}/{len} realisations {msg}") {
-        pb.set_style(style);
-    }
-    pb
-}
-
 /// One batch of realisations of a case: realisation `seed` of `model`,
 /// run as `spec` says, for each of `seeds`. A realisation is a pure
 /// function of (model parameters, spec, seed), so a batch can run anywhere.
@@ -130,7 +121,7 @@ pub struct Batch<'a> {
     /// Seeds in the order the results are returned.
     pub seeds: Vec<u32>,
     /// The case's progress bar (hidden when the study shows none).
-    pub progress: &'a ProgressBar,
+    pub progress: &'a dyn Progress,
 }
 
 /// Where the realisations of a study run: [`Local`] on this process's
@@ -179,8 +170,8 @@ pub fn run_case_on(cfg: &StudyConfig, case: Case, runner: &dyn Runner) -> Result
     let base = case.apply(&cfg.params);
     let model = Arc::new(Model::new(&base)?);
     let deterministic = base.is_deterministic();
-    let pb = progress_bar(cfg.progress, if deterministic { 1 } else { cfg.min_realisations as u64 });
-    pb.set_prefix(format!("case {case}"));
+    let pb =
+        progress::bar(cfg.progress, &format!("case {case}"), "realisations", if deterministic { 1 } else { cfg.min_realisations as u64 });
     let mut reals: Vec<RunStats> = Vec::new();
     let converged = loop {
         let done = reals.len();
@@ -192,7 +183,7 @@ pub fn run_case_on(cfg: &StudyConfig, case: Case, runner: &dyn Runner) -> Result
             cfg.batch.min(cfg.max_realisations - done)
         };
         let seeds: Vec<u32> = (done..done + want).map(|r| cfg.base_seed + r as u32).collect();
-        let got = runner.run(&Batch { case, model: &model, spec: &cfg.run, seeds: seeds.clone(), progress: &pb })?;
+        let got = runner.run(&Batch { case, model: &model, spec: &cfg.run, seeds: seeds.clone(), progress: pb.as_ref() })?;
         if got.len() != want {
             return Err(StudyError::RunnerCount { asked: want, got: got.len() });
         }

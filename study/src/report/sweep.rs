@@ -1,10 +1,10 @@
 //! The sweep's outputs: sweep.csv (every figure per speed and direction),
-//! the figures ([`crate::figures_sweep`]) and a markdown section, written
+//! the figures (drawn by a [`FigureWriter`], the command line's) and a markdown section, written
 //! alone as sweep.md and appended to report.md by the main job.
 
 use super::format::sig;
 use super::ReportError;
-use crate::figures_sweep::{write_sweep_figures, SWEEP_FIGURES};
+use super::{Drawn, FigureWriter};
 use crate::iso::{self, IsoResonance, Range};
 use crate::sweep::analysis::{self, Band, OnsetEstimate, BAND_TOL, SUPERHARMONIC_WINDOW};
 use crate::sweep::linear::Modes;
@@ -90,12 +90,19 @@ pub fn sweep_csv(res: &SweepResult) -> String {
     s
 }
 
+/// The sweep's figures: their file names and the fixed caption of each.
+pub const SWEEP_FIGURES: [(&str, &str); 2] = [
+    ("sweep_speed.svg", "Response against the pinion speed: up sweep red and orange, down sweep blue and cyan (drawn over the up sweep where the two agree), independent speeds black; bars are 95 % confidence intervals; ISO 6336-1's four ranges shaded, the held pair's natural frequencies (grey) and ISO's n_E1 (black) dashed."),
+    ("sweep_mesh.svg", "The same against the mesh frequency."),
+];
+
 /// Writes sweep.csv, sweep.md and the figures into `dir`; returns the
-/// markdown section (for report.md). `command` reproduces the sweep.
-pub fn write_sweep(dir: &Path, res: &SweepResult, command: &str) -> Result<String, ReportError> {
+/// markdown section (for report.md). `command` reproduces the sweep; the
+/// figures are drawn by `figures`.
+pub fn write_sweep(dir: &Path, res: &SweepResult, command: &str, figures: &dyn FigureWriter) -> Result<String, ReportError> {
     std::fs::create_dir_all(dir).map_err(|source| ReportError::Folder { path: dir.to_path_buf(), source })?;
-    let (figs, errors) = write_sweep_figures(dir, res);
-    let md = section(res, command, &figs, &errors);
+    let Drawn { svgs, errors, .. } = figures.sweep(dir, res);
+    let md = section(res, command, &svgs, &errors);
     let write = |name: &str, text: &str| {
         let path = dir.join(name);
         std::fs::write(&path, text).map_err(|source| ReportError::Write { path, source })

@@ -17,7 +17,6 @@ use crate::iso::{Deviations, IsoResonance};
 use crate::settings::Naming;
 use crate::signal::Estimate;
 use gearpair::core::{Inputs, Model, ParamError, ParamSet, Params, SimError, Simulation};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
@@ -145,7 +144,7 @@ pub struct LocalSweep<'a> {
 impl SweepRunner for LocalSweep<'_> {
     fn run(&self, tasks: &[SweepTask]) -> Result<Vec<TaskResult>, SweepError> {
         let models = shared_models(tasks)?;
-        let pb = progress_bar(self.progress, tasks.iter().map(|t| t.speeds.len() as u64).sum());
+        let pb = crate::progress::bar(self.progress, "sweep", "speeds", tasks.iter().map(|t| t.speeds.len() as u64).sum());
         let done = AtomicUsize::new(0);
         let out = tasks
             .par_iter()
@@ -180,15 +179,6 @@ fn shared_models(tasks: &[SweepTask]) -> Result<Vec<Arc<Model>>, SweepError> {
         out.push(model);
     }
     Ok(out)
-}
-
-fn progress_bar(enabled: bool, len: u64) -> ProgressBar {
-    let target = if enabled { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
-    let pb = ProgressBar::with_draw_target(Some(len), target);
-    if let Ok(style) = ProgressStyle::with_template("   sweep [{elapsed_precise}] {bar:40} {pos}/{len} speeds {msg}") {
-        pb.set_style(style);
-    }
-    pb
 }
 
 /// One task's place in the sweep: its leg, the indices of the speeds it

@@ -4,9 +4,10 @@
 //! resonance speed n_E1 marked, ISO's four speed ranges shaded.
 
 use crate::figures::{err, Area, FigureError};
-use crate::iso::Range;
-use crate::sweep::point::{BACK_FLANK, CONTACT_LOSS, DTE_RMS, KV_PEAK, KV_RMS, LINE_1, LINE_2, METRICS};
-use crate::sweep::{Curve, Leg, SweepResult};
+use gearpair_study::iso::Range;
+use gearpair_study::report::sweep::SWEEP_FIGURES;
+use gearpair_study::sweep::point::{BACK_FLANK, CONTACT_LOSS, DTE_RMS, KV_PEAK, KV_RMS, LINE_1, LINE_2, METRICS};
+use gearpair_study::sweep::{Curve, Leg, SweepResult};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -207,12 +208,6 @@ fn response_figure(path: &Path, res: &SweepResult, axis: Axis) -> Result<(), Fig
     root.present().map_err(err)?;
     Ok(())
 }
-
-/// The sweep's figures: their file names and the fixed caption of each.
-pub const SWEEP_FIGURES: [(&str, &str); 2] = [
-    ("sweep_speed.svg", "Response against the pinion speed: up sweep red and orange, down sweep blue and cyan (drawn over the up sweep where the two agree), independent speeds black; bars are 95 % confidence intervals; ISO 6336-1's four ranges shaded, the held pair's natural frequencies (grey) and ISO's n_E1 (black) dashed."),
-    ("sweep_mesh.svg", "The same against the mesh frequency."),
-];
 
 /// Writes the sweep's figures into `dir`; returns the names written and the
 /// messages of the figures that failed.

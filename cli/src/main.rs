@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand};
 use gearpair::core::registry::{self, Access, Causality, Kind, Var};
 use gearpair::core::{Model, ParamError, ParamSet, SimError, T_IN_RATED};
 use gearpair_build::PackageError;
+use gearpair_cli::Plotters;
 use gearpair_study::paramfile::{load_params, parameter_list, InputError};
 use gearpair_study::report::sweep::{append_to_report, linear_summary, write_sweep};
 use gearpair_study::report::{write_report, ReportError};
@@ -374,7 +375,7 @@ fn study(a: StudyArgs, command: &str) -> Result<(), CliError> {
         a.out.display()
     );
     let res = run_study(cfg)?;
-    write_report(&a.out, &res, command).map_err(StudyError::from)?;
+    write_report(&a.out, &res, command, &Plotters).map_err(StudyError::from)?;
     print_summary(&res);
     eprintln!("report written to {} ({:.1} s)", a.out.join("report.md").display(), res.wall);
     Ok(())
@@ -494,7 +495,7 @@ fn sweep(a: &SweepArgs, command: &str) -> Result<String, CliError> {
         a.out.display()
     );
     let res = run_sweep(&p.params, &spec)?;
-    let md = write_sweep(&a.out, &res, command)?;
+    let md = write_sweep(&a.out, &res, command, &Plotters)?;
     eprintln!("sweep written to {} ({:.1} s)", a.out.join("sweep.md").display(), res.wall);
     Ok(md)
 }
@@ -517,6 +518,7 @@ fn info(a: InfoArgs) -> Result<(), CliError> {
 }
 
 fn main() -> ExitCode {
+    gearpair_study::progress::install(gearpair_cli::bars::make);
     let cli = Cli::parse();
     let command = command_line();
     let r = match cli.command {

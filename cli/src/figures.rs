@@ -1,9 +1,9 @@
 //! The study's figures as SVG (plotters), and PNG copies where the machine
 //! has a converter (rsvg-convert or ImageMagick's convert; optional).
 
-use crate::run::Snippet;
-use crate::{Case, CaseResult, StudyResult};
 use gearpair::core::stiffness::mesh_stiffness_at;
+use gearpair_study::run::Snippet;
+use gearpair_study::{Case, CaseResult, StudyResult};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -45,14 +45,14 @@ fn range(curves: &[Curve], f: impl Fn(&(f64, f64)) -> f64) -> (f64, f64) {
     }
 }
 
-pub(crate) type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+pub type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
 /// A figure plotters could not draw; the message is plotters'.
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
 pub struct FigureError(String);
 
-pub(crate) fn err<E: std::fmt::Display>(e: E) -> FigureError {
+pub fn err<E: std::fmt::Display>(e: E) -> FigureError {
     FigureError(e.to_string())
 }
 

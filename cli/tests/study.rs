@@ -34,7 +34,7 @@ fn small() -> &'static (StudyResult, PathBuf) {
         cfg.step_sizes = vec![5e-6, 1.5e-4];
         let res = run_study(cfg).expect("the small study runs");
         let dir = tmp_dir("report");
-        write_report(&dir, &res, "cargo test --test study").expect("the report is written");
+        write_report(&dir, &res, "cargo test --test study", &gearpair_cli::Plotters).expect("the report is written");
         (res, dir)
     })
 }

@@ -1,0 +1,133 @@
+//! Progress bars of a study and a sweep, without a terminal library: a
+//! [`Progress`] counts towards a length. The bars are made by one maker
+//! per process ([`install`]): the command line installs its own
+//! (indicatif, in the crate gearpair-cli); the default, [`TextBar`], draws
+//! one line on stderr with the standard library alone (the Python
+//! package's). A bar that is not shown is [`Hidden`].
+
+use std::io::{IsTerminal, Write};
+use std::sync::{Mutex, OnceLock};
+
+/// A count of work done towards a length, shown or not.
+pub trait Progress: Send + Sync {
+    /// `n` more done.
+    fn inc(&self, n: u64);
+    /// The length changed (a study adds batches as it goes).
+    fn set_length(&self, len: u64);
+    /// A note after the count ("worst CI +-1.20%").
+    fn set_message(&self, msg: String);
+    /// Done: the bar stays as it is.
+    fn finish(&self);
+}
+
+/// Makes a bar: `prefix` ("case A", "sweep") before it, `len` items of
+/// `unit` ("realisations", "speeds").
+pub type MakeBar = fn(prefix: &str, unit: &'static str, len: u64) -> Box<dyn Progress>;
+
+static MAKER: OnceLock<MakeBar> = OnceLock::new();
+
+/// Makes every shown bar of this process with `make` from now on; false
+/// when a maker was installed before (it stays).
+pub fn install(make: MakeBar) -> bool {
+    MAKER.set(make).is_ok()
+}
+
+/// A bar of `len` items of `unit` after `prefix`: the installed maker's
+/// ([`TextBar`] by default) when `shown`, else [`Hidden`].
+pub fn bar(shown: bool, prefix: &str, unit: &'static str, len: u64) -> Box<dyn Progress> {
+    if shown {
+        MAKER.get().copied().unwrap_or(TextBar::make)(prefix, unit, len)
+    } else {
+        Box::new(Hidden)
+    }
+}
+
+/// A bar that shows nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Hidden;
+
+impl Progress for Hidden {
+    fn inc(&self, _: u64) {}
+    fn set_length(&self, _: u64) {}
+    fn set_message(&self, _: String) {}
+    fn finish(&self) {}
+}
+
+/// One line on stderr, redrawn in place (`prefix pos/len unit msg`), and
+/// only when stderr is a terminal.
+#[derive(Debug)]
+pub struct TextBar {
+    prefix: String,
+    unit: &'static str,
+    tty: bool,
+    state: Mutex<TextState>,
+}
+
+#[derive(Debug, Default)]
+struct TextState {
+    pos: u64,
+    len: u64,
+    msg: String,
+}
+
+impl TextBar {
+    /// The [`MakeBar`] of text bars.
+    pub fn make(prefix: &str, unit: &'static str, len: u64) -> Box<dyn Progress> {
+        let tty = std::io::stderr().is_terminal();
+        Box::new(TextBar { prefix: prefix.to_string(), unit, tty, state: Mutex::new(TextState { len, ..TextState::default() }) })
+    }
+
+    /// The bar's line as it stands.
+    pub fn line(&self) -> String {
+        let s = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        format!("{:>8} {}/{} {} {}", self.prefix, s.pos, s.len, self.unit, s.msg).trim_end().to_string()
+    }
+
+    fn update(&self, f: impl FnOnce(&mut TextState)) {
+        f(&mut self.state.lock().unwrap_or_else(|e| e.into_inner()));
+        self.draw("\r");
+    }
+
+    fn draw(&self, end: &str) {
+        if self.tty {
+            let _ = write!(std::io::stderr().lock(), "\r{}\x1b[K{end}", self.line());
+        }
+    }
+}
+
+impl Progress for TextBar {
+    fn inc(&self, n: u64) {
+        self.update(|s| s.pos += n);
+    }
+    fn set_length(&self, len: u64) {
+        self.update(|s| s.len = len);
+    }
+    fn set_message(&self, msg: String) {
+        self.update(|s| s.msg = msg);
+    }
+    fn finish(&self) {
+        self.draw("\n");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_text_bar_counts_its_items_and_a_hidden_one_nothing() {
+        let b = TextBar {
+            prefix: "case A".into(),
+            unit: "realisations",
+            tty: false,
+            state: Mutex::new(TextState { len: 12, ..TextState::default() }),
+        };
+        b.inc(3);
+        b.set_length(20);
+        b.set_message("worst CI +-2.10%".into());
+        assert_eq!(b.line(), "  case A 3/20 realisations worst CI +-2.10%");
+        b.finish();
+        // Not shown: the hidden bar, whichever maker is installed.
+        bar(false, "sweep", "speeds", 5).inc(1);
+    }
+}
