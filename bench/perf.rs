@@ -21,7 +21,7 @@
 use gearpair::core::excitation::{gaussian, Source};
 use gearpair::core::integrator::balanced_load_torque;
 use gearpair::core::{Inputs, Model, ParamSet, Params, Simulation, N_STATE, T_IN_RATED};
-use gearpair_study::sweep::{run_sweep, sweep_base_params, SweepSpec, SWEEP_DEFAULTS};
+use gearpair_study::sweep::{run_sweep, sweep_base_params, SweepSpec};
 use rayon::prelude::*;
 use std::hint::black_box;
 use std::io::Write;
@@ -218,7 +218,7 @@ fn ensemble(n: usize, t: f64) {
 /// steps per CPU second, which other users of the machine do not change).
 fn sweep(points: usize, reals: usize) {
     let p = sweep_base_params();
-    let spec = SweepSpec { points, realisations: reals, progress: false, ..SWEEP_DEFAULTS };
+    let spec = SweepSpec { points, realisations: reals, progress: false, ..SweepSpec::default() };
     let mut rates = Vec::new();
     for nt in [1usize, 2] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(nt).build().unwrap();

@@ -1,8 +1,10 @@
 //! What the `gearpair` command line adds to the study library: the figures
 //! as SVG ([`figures`], [`figures_sweep`], with plotters) and the progress
-//! bars on the terminal ([`bars`], with indicatif). The study library, which
-//! the Python package links too, carries neither.
+//! bars on the terminal ([`bars`], with indicatif), and clap's arguments of
+//! the settings tables ([`args`]). The study library, which the Python
+//! package links too, carries none of them.
 
+pub mod args;
 pub mod bars;
 pub mod figures;
 pub mod figures_sweep;

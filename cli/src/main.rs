@@ -7,15 +7,17 @@ use clap::{Args, Parser, Subcommand};
 use gearpair::core::registry::{self, Access, Causality, Kind, Var};
 use gearpair::core::{Model, ParamError, ParamSet, SimError, T_IN_RATED};
 use gearpair_build::PackageError;
+use gearpair_cli::args::TableArgs;
 use gearpair_cli::Plotters;
 use gearpair_study::paramfile::{load_params, parameter_list, InputError};
+use gearpair_study::registry::{T_LOAD, WINDOW};
 use gearpair_study::report::sweep::{append_to_report, linear_summary, write_sweep};
 use gearpair_study::report::{write_report, ReportError};
 use gearpair_study::run::{channel, study_inputs};
-use gearpair_study::settings::{finite, run_length, seconds, Naming::Flag, Setting};
+use gearpair_study::settings::{finite, run_length, seconds, Naming::Flag};
 use gearpair_study::step::{step_study, StepSpec, DEFAULT_STEPS, REF_FACTOR};
-use gearpair_study::sweep::{run_sweep, sweep_base_params, Direction, Spacing, SweepError, SweepSettings, SweepSpec, SWEEP_DEFAULTS};
-use gearpair_study::{config, run_study, Case, SettingsError, StudyConfig, StudyError, StudyResult, StudySettings, DEFAULTS};
+use gearpair_study::sweep::{run_sweep, sweep_base_params, SweepError, SweepSettings, SweepSpec};
+use gearpair_study::{config, run_study, SettingsError, StudyConfig, StudyError, StudyKey, StudyResult, StudySettings};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -86,7 +88,7 @@ struct SimulateArgs {
     #[arg(long, default_value_t = 0.1)]
     duration: f64,
     /// Output interval [s]
-    #[arg(long, default_value_t = DEFAULTS.interval)]
+    #[arg(long, default_value_t = StudySettings::default().interval)]
     interval: f64,
     /// Comma-separated outputs, by the FMU's names (default: all; see below)
     #[arg(long, value_delimiter = ',')]
@@ -110,51 +112,12 @@ struct SimulateArgs {
 #[derive(Args, Debug, Clone)]
 #[command(after_long_help = parameter_list())]
 struct StudyArgs {
-    /// Most realisations per random case (realisations are added until every sigma is known within --tol)
-    #[arg(long, default_value_t = DEFAULTS.realisations)]
-    realisations: usize,
-    /// Fewest realisations per random case
-    #[arg(long, default_value_t = DEFAULTS.min_realisations)]
-    min_realisations: usize,
-    /// Target relative 95% half-width of every sigma
-    #[arg(long, default_value_t = DEFAULTS.tol)]
-    tol: f64,
-    /// Record length per realisation after the transient [s]
-    #[arg(long, default_value_t = DEFAULTS.duration)]
-    duration: f64,
-    /// Start-up transient left out [s] (default: from the slowest damped mode)
-    #[arg(long)]
-    discard: Option<f64>,
-    /// Output interval [s]
-    #[arg(long, default_value_t = DEFAULTS.interval)]
-    interval: f64,
-    /// Base seed: realisation r uses seed + r
-    #[arg(long, default_value_t = DEFAULTS.seed)]
-    seed: u32,
+    /// The settings of the study's table (gearpair_study::config::StudySettings).
+    #[command(flatten)]
+    settings: TableArgs<StudySettings>,
     /// Output folder
-    #[arg(long, default_value = DEFAULTS.out)]
+    #[arg(long, default_value = config::OUT)]
     out: PathBuf,
-    /// Cases to run, comma-separated, from A, B, C, D
-    #[arg(long, value_delimiter = ',', default_values_t = DEFAULTS.cases.to_vec())]
-    cases: Vec<Case>,
-    /// Drive torque on the pinion [N m]
-    #[arg(long, default_value_t = DEFAULTS.t_in)]
-    t_in: f64,
-    /// Welch segment length [samples], a power of two
-    #[arg(long, default_value_t = DEFAULTS.nperseg)]
-    nperseg: usize,
-    /// Leave the step-size study out of the report
-    #[arg(long)]
-    no_step_study: bool,
-    /// Leave out cases A and C at the te.sigma that reproduces Table 4's rise
-    #[arg(long)]
-    no_calibration: bool,
-    /// Leave out cases A and C with the other friction directions (friction.direction ablation)
-    #[arg(long)]
-    no_ablation: bool,
-    /// Multiples of te.sigma for the sensitivity of case A's rise (comma-separated; 0 or empty list: none)
-    #[arg(long, value_delimiter = ',', default_values_t = DEFAULTS.te_sigma_scan.to_vec())]
-    te_sigma_scan: Vec<f64>,
     /// Worker threads (default: all cores)
     #[arg(long)]
     threads: Option<usize>,
@@ -165,36 +128,9 @@ struct StudyArgs {
 #[derive(Args, Debug, Clone)]
 #[command(after_long_help = parameter_list())]
 struct SweepArgs {
-    /// Lowest pinion speed [rpm]
-    #[arg(long, default_value_t = SWEEP_DEFAULTS.from_rpm)]
-    from: f64,
-    /// Highest pinion speed [rpm]
-    #[arg(long, default_value_t = SWEEP_DEFAULTS.to_rpm)]
-    to: f64,
-    /// Number of speeds from --from to --to
-    #[arg(long, default_value_t = SWEEP_DEFAULTS.points)]
-    points: usize,
-    /// Spacing of the speeds: lin or log
-    #[arg(long, default_value_t = SWEEP_DEFAULTS.spacing)]
-    spacing: Spacing,
-    /// up or down (each speed from the final state of the previous one), both (the two in parallel), or independent (each speed from static equilibrium, the speeds in parallel)
-    #[arg(long, default_value_t = SWEEP_DEFAULTS.direction)]
-    direction: Direction,
-    /// Mesh cycles recorded per speed
-    #[arg(long, default_value_t = SWEEP_DEFAULTS.cycles)]
-    cycles: usize,
-    /// Settling time per speed, and length of the ramp between speeds [s] (default: the slowest damped mode of the held pair to 1e-3)
-    #[arg(long)]
-    settle: Option<f64>,
-    /// Realisations of a random case (a deterministic case runs once)
-    #[arg(long, default_value_t = SWEEP_DEFAULTS.realisations)]
-    realisations: usize,
-    /// Base seed: realisation r uses seed + r (default: the parameter `seed`)
-    #[arg(long)]
-    seed: Option<u32>,
-    /// Drive torque on the pinion [N m]: the gear's load balances it at every speed
-    #[arg(long, default_value_t = SWEEP_DEFAULTS.t_in)]
-    t_in: f64,
+    /// The settings of the sweep's table (gearpair_study::sweep::SweepSettings).
+    #[command(flatten)]
+    settings: TableArgs<SweepSettings>,
     /// Output folder (sweep.csv, sweep.md, sweep_speed.svg, sweep_mesh.svg)
     #[arg(long, default_value = "sweep")]
     out: PathBuf,
@@ -220,7 +156,7 @@ struct StepArgs {
     #[arg(long)]
     discard: Option<f64>,
     /// Sample interval of the comparison [s]
-    #[arg(long, default_value_t = DEFAULTS.interval)]
+    #[arg(long, default_value_t = StudySettings::default().interval)]
     interval: f64,
     /// Drive torque on the pinion [N m]
     #[arg(long, default_value_t = T_IN_RATED)]
@@ -284,9 +220,9 @@ fn params_of(a: &ParamArgs, base: ParamSet) -> Result<ParamSet, CliError> {
     Ok(load_params(base, a.params.as_deref(), &a.set)?)
 }
 
-/// The command line's name of `s`.
-fn flag(s: Setting) -> &'static str {
-    s.name(Flag)
+/// The command line's name of the study's setting `k`.
+fn flag(k: StudyKey) -> &'static str {
+    k.name(Flag)
 }
 
 /// The chosen outputs (all when none is named).
@@ -314,12 +250,12 @@ fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     if let Some(s) = a.seed {
         p.set(registry::Key::Seed, s as f64)?;
     }
-    run_length((Setting::Duration, a.duration), a.interval, p.params.h, Flag)?;
-    finite(flag(Setting::TIn), a.t_in)?;
+    run_length((StudyKey::Duration.names(), a.duration), a.interval, p.params.h, Flag)?;
+    finite(flag(StudyKey::TIn), a.t_in)?;
     let chosen = chosen_outputs(&a.outputs)?;
     let mut inputs = study_inputs(&p.params, a.t_in)?;
     if let Some(t) = a.t_load {
-        finite(flag(Setting::TLoad), t)?;
+        finite(T_LOAD.flag, t)?;
         inputs.t_load = t;
     }
     let schedule = gearpair_study::simulate::Schedule::constant(inputs);
@@ -344,34 +280,19 @@ fn simulate(a: SimulateArgs) -> Result<(), CliError> {
 /// The study's settings from the command line, checked by the study crate.
 fn study_config(a: &StudyArgs) -> Result<StudyConfig, CliError> {
     let p = params_of(&a.params, ParamSet::new(config::study_base_params()))?;
-    let settings = StudySettings {
-        realisations: a.realisations,
-        min_realisations: a.min_realisations,
-        tol: a.tol,
-        duration: a.duration,
-        discard: a.discard,
-        interval: a.interval,
-        seed: a.seed,
-        cases: a.cases.clone(),
-        t_in: a.t_in,
-        nperseg: a.nperseg,
-        step_study: !a.no_step_study,
-        calibration: !a.no_calibration,
-        ablation: !a.no_ablation,
-        te_sigma_scan: a.te_sigma_scan.clone(),
-    };
-    Ok(settings.config(p.params, Flag)?)
+    Ok(a.settings.0.config(p.params, Flag)?)
 }
 
 fn study(a: StudyArgs, command: &str) -> Result<(), CliError> {
     let cfg = study_config(&a)?;
     set_threads(a.threads);
-    let cases: Vec<String> = a.cases.iter().map(|c| c.to_string()).collect();
+    let s = &a.settings.0;
+    let cases: Vec<String> = s.cases.iter().map(|c| c.to_string()).collect();
     eprintln!(
         "gearpair study: cases {}, up to {} realisations, {} s records, output {}",
         cases.join(","),
-        a.realisations,
-        a.duration,
+        s.realisations,
+        s.duration,
         a.out.display()
     );
     let res = run_study(cfg)?;
@@ -391,8 +312,8 @@ fn print_summary(res: &StudyResult) {
 
 fn step(a: StepArgs) -> Result<(), CliError> {
     let p = params_of(&a.params, ParamSet::DEFAULT)?;
-    seconds(flag(Setting::Window), a.window)?;
-    seconds(flag(Setting::Interval), a.interval)?;
+    seconds(WINDOW.flag, a.window)?;
+    seconds(flag(StudyKey::Interval), a.interval)?;
     let model = Model::new(&p.params)?;
     let spec = StepSpec {
         steps: if a.steps.is_empty() { DEFAULT_STEPS.to_vec() } else { a.steps.clone() },
@@ -459,19 +380,7 @@ fn set_threads(threads: Option<usize>) {
 /// The sweep's settings and parameters from the command line, checked by the study crate.
 fn sweep_config(a: &SweepArgs) -> Result<(ParamSet, SweepSpec), CliError> {
     let p = params_of(&a.params, ParamSet::new(sweep_base_params()))?;
-    let settings = SweepSettings {
-        from_rpm: a.from,
-        to_rpm: a.to,
-        points: a.points,
-        spacing: a.spacing,
-        direction: a.direction,
-        cycles: a.cycles,
-        settle: a.settle,
-        realisations: a.realisations,
-        seed: a.seed,
-        t_in: a.t_in,
-    };
-    let spec = settings.spec(p.seed, Flag)?;
+    let spec = a.settings.0.spec(p.seed, Flag)?;
     Ok((p, spec))
 }
 
@@ -502,14 +411,14 @@ fn sweep(a: &SweepArgs, command: &str) -> Result<String, CliError> {
 
 /// The main job's sweep: the defaults into `report/`, its section appended to report.md.
 fn main_job_sweep(command: &str) -> Result<(), CliError> {
-    let a = SweepArgs::parse_defaults(DEFAULTS.out);
-    let md = sweep(&a, &format!("{command}   # the main job; alone: cargo run --release -- sweep --out {}", DEFAULTS.out))?;
+    let a = SweepArgs::parse_defaults(config::OUT);
+    let md = sweep(&a, &format!("{command}   # the main job; alone: cargo run --release -- sweep --out {}", config::OUT))?;
     Ok(append_to_report(&a.out, &md)?)
 }
 
 fn info(a: InfoArgs) -> Result<(), CliError> {
     let p = params_of(&a.params, ParamSet::DEFAULT)?;
-    finite(flag(Setting::TIn), a.t_in)?;
+    finite(flag(StudyKey::TIn), a.t_in)?;
     print!("{}", gearpair_study::info::summary(&p.params, a.t_in)?);
     if a.seed_equations {
         print!("\n{}", gearpair_study::seed_equations::summary(&p.params, a.t_in)?);

@@ -4,11 +4,12 @@
 
 use gearpair::core::registry;
 use gearpair::core::Params;
+use gearpair_study::registry::all_names;
 use gearpair_study::report::readout::readout;
 use gearpair_study::report::write_report;
 use gearpair_study::run::channel;
 use gearpair_study::signal::welch;
-use gearpair_study::{run_study, Case, Naming, Setting, StudyConfig, StudyResult, StudySettings};
+use gearpair_study::{run_study, Case, Naming, StudyConfig, StudyResult, StudySettings};
 use std::path::PathBuf;
 use std::process::Command;
 use std::sync::OnceLock;
@@ -256,10 +257,14 @@ fn every_setting_named_in_messages_is_a_flag_of_the_command_line() {
         .iter()
         .map(|sub| String::from_utf8_lossy(&gearpair(&[sub, "--help"]).stdout).into_owned())
         .collect();
-    for s in Setting::ALL {
-        let flag = s.name(Naming::Flag);
-        assert!(help.contains(&format!("{flag} <")), "{flag} is not a flag of the command line");
+    // An option line of the help starts with the flag, then its value or its doc.
+    let is_option =
+        |flag: &str| help.lines().map(str::trim_start).any(|l| l.strip_prefix(flag).is_some_and(|r| r.is_empty() || r.starts_with(' ')));
+    for n in all_names() {
+        let flag = n.get(Naming::Flag);
+        assert!(is_option(flag), "{flag} is not a flag of the command line");
     }
+    assert!(!is_option("--no-such-flag"));
 }
 
 #[test]

@@ -9,9 +9,7 @@ use gearpair_study::iso::{IsoResonance, N_MAIN_UPPER};
 use gearpair_study::sweep::analysis::{self, bands, max_contact_loss, onset_estimate};
 use gearpair_study::sweep::linear::Modes;
 use gearpair_study::sweep::point::{DTE_RMS, KV_PEAK, LINE_1, METRICS};
-use gearpair_study::sweep::{
-    rad_per_s, run_sweep, sweep_base_params, Direction, Leg, SweepResult, SweepSettings, SweepSpec, SWEEP_DEFAULTS,
-};
+use gearpair_study::sweep::{rad_per_s, run_sweep, sweep_base_params, Direction, Leg, SweepResult, SweepSettings, SweepSpec};
 use gearpair_study::Naming;
 use std::path::PathBuf;
 use std::process::Command;
@@ -47,7 +45,7 @@ fn spec(from: f64, to: f64, step: f64, direction: Direction) -> SweepSpec {
         direction,
         progress: false,
         cycles: 60,
-        ..SWEEP_DEFAULTS
+        ..SweepSpec::default()
     }
 }
 

@@ -10,7 +10,7 @@
 use gearpair::core::Params;
 use gearpair_study::settings::{run_length, MAX_POINTS, MAX_RUN_STEPS, MAX_SAMPLES, MAX_STEPS_PER_ADVANCE};
 use gearpair_study::sweep::{run_sweep, SweepError, SweepSettings};
-use gearpair_study::{Naming, Setting, SettingsError, StudySettings};
+use gearpair_study::{Naming, SettingsError, StudyKey, StudySettings};
 use std::process::Command;
 
 fn last_error(args: &[&str]) -> String {
@@ -48,13 +48,13 @@ fn every_front_end_refuses_a_run_too_long_or_too_finely_sampled() {
 #[test]
 fn a_run_at_the_limits_passes_and_one_step_beyond_is_refused() {
     let h = Params::default().h;
-    let d = (Setting::Duration, MAX_RUN_STEPS as f64 * h);
+    let d = (StudyKey::Duration.names(), MAX_RUN_STEPS as f64 * h);
     assert!(run_length(d, d.1 / MAX_SAMPLES as f64, h, Naming::Flag).is_ok());
-    let over = run_length((Setting::Duration, d.1 * (1.0 + 1e-9)), d.1 / MAX_SAMPLES as f64, h, Naming::Keyword);
+    let over = run_length((StudyKey::Duration.names(), d.1 * (1.0 + 1e-9)), d.1 / MAX_SAMPLES as f64, h, Naming::Keyword);
     assert!(matches!(over, Err(SettingsError::Steps { name: "duration", max, .. }) if max == MAX_RUN_STEPS), "{over:?}");
     let interval = MAX_STEPS_PER_ADVANCE as f64 * h;
-    assert!(run_length((Setting::Duration, 2.0 * interval), interval, h, Naming::Flag).is_ok());
-    let fine = run_length((Setting::Duration, 1.0), 1.0 / (MAX_SAMPLES as f64 + 1.0), h, Naming::Flag);
+    assert!(run_length((StudyKey::Duration.names(), 2.0 * interval), interval, h, Naming::Flag).is_ok());
+    let fine = run_length((StudyKey::Duration.names(), 1.0), 1.0 / (MAX_SAMPLES as f64 + 1.0), h, Naming::Flag);
     assert!(matches!(fine, Err(SettingsError::Samples { max: MAX_SAMPLES, .. })), "{fine:?}");
     // The study: the longest record at its 10 us interval, and a discard of one whole advance.
     let at = StudySettings { duration: MAX_SAMPLES as f64 * 1e-5, discard: Some(interval), ..StudySettings::defaults() };

@@ -27,10 +27,12 @@ def study(*, client=None, progress=True, **settings):
     """The paper's study; the settings are those of ``gearpair study``.
 
     ``settings`` are keyword arguments of ``gearpair._native.study``:
-    params, cases, realisations, min_realisations, tol, duration, discard,
-    interval, seed, t_in, nperseg, step_study, te_sigma_scan, out, command;
-    their defaults, the command line's, are in
-    ``gearpair._native.STUDY_DEFAULTS``.
+    params, out, command and the rows of the study's settings table
+    (docs/settings.md; the signature with every keyword, its type and
+    default is in ``gearpair/__init__.pyi``): cases, realisations,
+    min_realisations, tol, duration, discard, interval, seed, t_in, nperseg,
+    step_study, calibration, ablation, te_sigma_scan; their defaults, the
+    command line's, are in ``gearpair._native.STUDY_DEFAULTS``.
 
     client: a ``dask.distributed.Client``. Without it the realisations run
     on every core of this machine (rayon); with it each realisation is a
@@ -60,10 +62,12 @@ def sweep(*, client=None, progress=True, **settings):
     """The speed sweep; the settings are those of ``gearpair sweep``.
 
     ``settings`` are keyword arguments of ``gearpair._native.sweep``:
-    params, from_rpm, to_rpm (``--from``, ``--to``), points, spacing ("lin",
-    "log"), direction ("up", "down", "both", "independent"), cycles, settle,
-    realisations, seed, t_in, linear_only, out, command; their defaults, the
-    command line's, are in ``gearpair._native.SWEEP_DEFAULTS``.
+    params, linear_only, out, command and the rows of the sweep's settings
+    table (docs/settings.md, ``gearpair/__init__.pyi``): from_rpm, to_rpm
+    (``--from``, ``--to``), points, spacing ("lin", "log"), direction ("up",
+    "down", "both", "independent"), cycles, settle, realisations, seed,
+    t_in; their defaults, the command line's, are in
+    ``gearpair._native.SWEEP_DEFAULTS``.
 
     client: a ``dask.distributed.Client``. Without it the sweep runs on
     every core of this machine (rayon); with it each task is a Dask task

@@ -275,11 +275,11 @@ pub fn study_dict<'py>(py: Python<'py>, r: &StudyResult) -> PyResult<Bound<'py, 
     settings.set_item("min_realisations", cfg.min_realisations)?;
     settings.set_item("realisations", cfg.max_realisations)?;
     settings.set_item("tol", cfg.rel_tol)?;
-    settings.set_item("t_in", cfg.run.t_in)?;
-    settings.set_item("duration", cfg.run.t_record)?;
-    settings.set_item("discard", cfg.run.t_discard)?;
-    settings.set_item("interval", cfg.run.dt_sample)?;
-    settings.set_item("nperseg", cfg.run.nperseg)?;
+    settings.set_item("t_in", r.run.t_in)?;
+    settings.set_item("duration", r.run.t_record)?;
+    settings.set_item("discard", r.run.t_discard)?;
+    settings.set_item("interval", r.run.dt_sample)?;
+    settings.set_item("nperseg", r.run.nperseg)?;
     settings.set_item("calibration", cfg.calibrate)?;
     settings.set_item("ablation", cfg.friction_ablation)?;
     settings.set_item("params", params_dict(py, &r.param_set())?)?;

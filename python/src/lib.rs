@@ -24,23 +24,24 @@
 mod convert;
 mod error;
 mod runner;
+mod settings;
 mod sweep;
 
 use convert::{chosen_outputs, param_set, schedule, signals, study_dict, typed, var_dict};
 use error::Error;
 use gearpair::core::registry::{self, Access, Causality, Key, Kind, Var};
 use gearpair::core::{Inputs, Model, ParamSet, T_IN_RATED};
+use gearpair_study::registry::all_names;
 use gearpair_study::report::{write_report, NoFigures};
 use gearpair_study::run::study_inputs;
-use gearpair_study::settings::{finite, run_length, Naming::Keyword, Setting};
+use gearpair_study::settings::{finite, run_length, Naming::Keyword};
 use gearpair_study::simulate::{Rows, Signal};
-use gearpair_study::{config, run_study, run_study_on, Case, StudyConfig, StudyResult, StudySettings, DEFAULTS};
+use gearpair_study::{config, run_study, run_study_on, StudyConfig, StudyKey, StudyResult, StudySettings};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyList};
 use runner::{LocalReporting, Raised, Submit};
 use std::path::PathBuf;
-use std::str::FromStr;
 use std::sync::Arc;
 
 /// The parameters of the model, in registry order: a list of dicts with
@@ -178,7 +179,7 @@ fn simulate<'py>(
     inputs: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (p, model) = param_set(ParamSet::DEFAULT, params)?;
-    run_length((Setting::Duration, duration), interval, p.params.h, Keyword).map_err(Error::from)?;
+    run_length((StudyKey::Duration.names(), duration), interval, p.params.h, Keyword).map_err(Error::from)?;
     let chosen = chosen_outputs(outputs)?;
     let given = signals(inputs)?;
     let columns = py.detach(move || run_simulation(p, model, chosen, given, duration, interval))?;
@@ -193,25 +194,22 @@ fn simulate<'py>(
     Ok(out)
 }
 
-/// The study's settings from the keyword arguments (`cases` by their
-/// names, replacing those of `settings` when given), checked by the study
+/// The study's settings (from the keyword arguments), checked by the study
 /// crate as the command line's flags are (named by their keywords).
-fn study_config(params: Option<&Bound<'_, PyDict>>, cases: Option<Vec<String>>, mut settings: StudySettings) -> Result<StudyConfig, Error> {
+fn study_config(params: Option<&Bound<'_, PyDict>>, settings: StudySettings) -> Result<StudyConfig, Error> {
     if let Some(p) = params {
         if p.contains(Key::Seed.name()).unwrap_or(false) {
             return Err(Error::StudySeed);
         }
     }
     let (p, _) = param_set(ParamSet::new(config::study_base_params()), params)?;
-    if let Some(cases) = cases {
-        settings.cases = cases.iter().map(|c| Case::from_str(c)).collect::<Result<_, _>>()?;
-    }
     Ok(settings.config(p.params, Keyword)?)
 }
 
 /// The paper's study as `gearpair study` runs it, with the same settings
-/// under the flags' names (defaults as there, listed in
-/// `gearpair._native.STUDY_DEFAULTS`): cases ("A".."D"), the
+/// under the flags' names as keyword arguments (`settings`: the rows of the
+/// study crate's table, docs/settings.md; their defaults, the command
+/// line's, in `gearpair._native.STUDY_DEFAULTS`): cases ("A".."D"), the
 /// realisations added until every sigma's 95 % CI is within `tol`, base
 /// `seed` (realisation r uses seed + r), records of `duration` s after the
 /// transient `discard` (default: from the slowest mode), `te_sigma_scan`
@@ -221,60 +219,29 @@ fn study_config(params: Option<&Bound<'_, PyDict>>, cases: Option<Vec<String>>, 
 /// `params` are set over the study's base parameters (load.c = 3) as
 /// `--set` does.
 ///
-/// progress: True shows the command line's progress bar; a callable is
-/// called as progress(label, done, total) after each realisation.
+/// progress: True shows a progress bar; a callable is called as
+/// progress(label, done, total) after each realisation.
 /// submit: a callable submit(label, [task bytes]) -> [outcome bytes] that
 /// runs the realisations elsewhere (gearpair.study(client=...) passes
 /// Dask's); each task is run by run_task. out: a folder for the command
-/// line's report (report.md, results.json, psd.csv, figures).
+/// line's report (report.md, results.json, psd.csv; the figures are drawn
+/// by the command line only).
 ///
 /// Returns a dict of the figures (see the README). Runs with the GIL
 /// released, taking it only to call `progress` or `submit`.
 #[pyfunction]
-#[pyo3(signature = (*, params=None, cases=None, realisations=DEFAULTS.realisations, min_realisations=DEFAULTS.min_realisations,
-    tol=DEFAULTS.tol, duration=DEFAULTS.duration, discard=None, interval=DEFAULTS.interval, seed=DEFAULTS.seed, t_in=DEFAULTS.t_in,
-    nperseg=DEFAULTS.nperseg, step_study=true, calibration=true, ablation=true, te_sigma_scan=None, progress=None, submit=None, out=None, command=None))]
-#[allow(clippy::too_many_arguments)] // one argument per setting, as the command line's flags
+#[pyo3(signature = (*, params=None, progress=None, submit=None, out=None, command=None, **settings))]
 fn study<'py>(
     py: Python<'py>,
     params: Option<&Bound<'py, PyDict>>,
-    cases: Option<Vec<String>>,
-    realisations: usize,
-    min_realisations: usize,
-    tol: f64,
-    duration: f64,
-    discard: Option<f64>,
-    interval: f64,
-    seed: u32,
-    t_in: f64,
-    nperseg: usize,
-    step_study: bool,
-    calibration: bool,
-    ablation: bool,
-    te_sigma_scan: Option<Vec<f64>>,
     progress: Option<Bound<'py, PyAny>>,
     submit: Option<Py<PyAny>>,
     out: Option<PathBuf>,
     command: Option<String>,
+    settings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let defaults = StudySettings::defaults();
-    let settings = StudySettings {
-        realisations,
-        min_realisations,
-        tol,
-        duration,
-        discard,
-        interval,
-        seed,
-        cases: defaults.cases,
-        t_in,
-        nperseg,
-        step_study,
-        calibration,
-        ablation,
-        te_sigma_scan: te_sigma_scan.unwrap_or(defaults.te_sigma_scan),
-    };
-    let mut cfg = study_config(params, cases, settings)?;
+    let settings = settings::from_kwargs::<StudySettings>("study", settings)?;
+    let mut cfg = study_config(params, settings)?;
     let callback = match &progress {
         None => {
             cfg.progress = true;
@@ -326,33 +293,13 @@ fn run_task<'py>(py: Python<'py>, task: &[u8]) -> Bound<'py, PyBytes> {
     PyBytes::new(py, &outcome)
 }
 
-/// The defaults of `study`'s settings (the command line's, [`DEFAULTS`]).
-fn study_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("cases", DEFAULTS.cases.iter().map(|c| c.to_string()).collect::<Vec<_>>())?;
-    d.set_item("realisations", DEFAULTS.realisations)?;
-    d.set_item("min_realisations", DEFAULTS.min_realisations)?;
-    d.set_item("tol", DEFAULTS.tol)?;
-    d.set_item("duration", DEFAULTS.duration)?;
-    d.set_item("discard", "from the slowest damped mode")?;
-    d.set_item("interval", DEFAULTS.interval)?;
-    d.set_item("seed", DEFAULTS.seed)?;
-    d.set_item("t_in", DEFAULTS.t_in)?;
-    d.set_item("nperseg", DEFAULTS.nperseg)?;
-    d.set_item("step_study", true)?;
-    d.set_item("calibration", true)?;
-    d.set_item("ablation", true)?;
-    d.set_item("te_sigma_scan", DEFAULTS.te_sigma_scan.to_vec())?;
-    Ok(d)
-}
-
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("STUDY_DEFAULTS", study_defaults(m.py())?)?;
-    m.add("SWEEP_DEFAULTS", sweep::sweep_defaults(m.py())?)?;
+    m.add("STUDY_DEFAULTS", settings::defaults::<StudySettings>(m.py())?)?;
+    m.add("SWEEP_DEFAULTS", settings::defaults::<gearpair_study::sweep::SweepSettings>(m.py())?)?;
     // The settings' names in messages: the command line's flag and the keyword here.
-    m.add("SETTING_NAMES", Setting::ALL.iter().map(|s| s.names()).collect::<Vec<_>>())?;
+    m.add("SETTING_NAMES", all_names().iter().map(|n| (n.flag, n.keyword)).collect::<Vec<_>>())?;
     m.add_function(wrap_pyfunction!(parameters, m)?)?;
     m.add_function(wrap_pyfunction!(inputs, m)?)?;
     m.add_function(wrap_pyfunction!(outputs, m)?)?;

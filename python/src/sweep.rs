@@ -13,15 +13,12 @@ use gearpair_study::report::sweep::{curve_columns, write_sweep, Values};
 use gearpair_study::report::NoFigures;
 use gearpair_study::sweep::linear::Modes;
 use gearpair_study::sweep::point::METRICS;
-use gearpair_study::sweep::{
-    run_sweep, run_sweep_on, sweep_base_params, LocalSweep, SweepError, SweepResult, SweepSettings, SweepSpec, SWEEP_DEFAULTS,
-};
+use gearpair_study::sweep::{run_sweep, run_sweep_on, sweep_base_params, LocalSweep, SweepError, SweepResult, SweepSettings, SweepSpec};
 use gearpair_study::Naming;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
 use std::path::PathBuf;
-use std::str::FromStr;
 
 /// How the sweep reports its progress.
 enum Progress {
@@ -38,11 +35,6 @@ fn progress_of(progress: Option<&Bound<'_, PyAny>>) -> Result<Progress, Error> {
         Some(p) if p.is_callable() => Ok(Progress::Call(p.clone().unbind())),
         Some(_) => Err(Error::Type { what: "progress".into(), wanted: "True, False or a callable" }),
     }
-}
-
-/// A spacing or direction by its name, or `default` when not given.
-fn named<T: FromStr>(name: Option<String>, default: T) -> Result<T, T::Err> {
-    name.as_deref().map(FromStr::from_str).transpose().map(|v| v.unwrap_or(default))
 }
 
 /// Runs the sweep with the GIL released, taking it only to call `progress`
@@ -84,53 +76,31 @@ fn run(py: Python<'_>, p: &ParamSet, mut spec: SweepSpec, progress: Progress, su
 /// the sweep's base parameters (drive.mode = 2) as `--set` does.
 /// `linear_only`: ISO 6336-1's resonance speed and the linear modes alone.
 ///
-/// progress: True shows the command line's progress bar; a callable is
+/// progress: True shows a progress bar; a callable is
 /// called as progress("sweep", done, total) after each task (a directed
 /// leg of a realisation, or an independent speed of one). submit: a
 /// callable submit(label, [task bytes]) -> [outcome bytes] that runs the
 /// tasks elsewhere (gearpair.sweep(client=...) passes Dask's); each task
-/// is run by run_task. out: a folder for the command line's sweep.csv,
-/// sweep.md and figures.
+/// is run by run_task. out: a folder for the command line's sweep.csv and
+/// sweep.md (the figures are drawn by the command line only).
 ///
 /// Returns a dict (see the README); the numbers of "curves" are bitwise
 /// those of the command line's sweep.csv.
 #[pyfunction]
-#[pyo3(signature = (*, params=None, from_rpm=SWEEP_DEFAULTS.from_rpm, to_rpm=SWEEP_DEFAULTS.to_rpm, points=SWEEP_DEFAULTS.points,
-    spacing=None, direction=None, cycles=SWEEP_DEFAULTS.cycles, settle=None, realisations=SWEEP_DEFAULTS.realisations, seed=None,
-    t_in=SWEEP_DEFAULTS.t_in, linear_only=false, progress=None, submit=None, out=None, command=None))]
-#[allow(clippy::too_many_arguments)] // one argument per setting, as the command line's flags
+#[pyo3(signature = (*, params=None, linear_only=false, progress=None, submit=None, out=None, command=None, **settings))]
+#[allow(clippy::too_many_arguments)] // the front end's own arguments, then the table's settings
 pub fn sweep<'py>(
     py: Python<'py>,
     params: Option<&Bound<'py, PyDict>>,
-    from_rpm: f64,
-    to_rpm: f64,
-    points: usize,
-    spacing: Option<String>,
-    direction: Option<String>,
-    cycles: usize,
-    settle: Option<f64>,
-    realisations: usize,
-    seed: Option<u32>,
-    t_in: f64,
     linear_only: bool,
     progress: Option<Bound<'py, PyAny>>,
     submit: Option<Py<PyAny>>,
     out: Option<PathBuf>,
     command: Option<String>,
+    settings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let settings = crate::settings::from_kwargs::<SweepSettings>("sweep", settings)?;
     let (p, model) = param_set(ParamSet::new(sweep_base_params()), params)?;
-    let settings = SweepSettings {
-        from_rpm,
-        to_rpm,
-        points,
-        spacing: named(spacing, SWEEP_DEFAULTS.spacing).map_err(Error::from)?,
-        direction: named(direction, SWEEP_DEFAULTS.direction).map_err(Error::from)?,
-        cycles,
-        settle,
-        realisations,
-        seed,
-        t_in,
-    };
     // Checked by the study crate as the command line's flags are (named by their keywords).
     let spec = settings.spec(p.seed, Naming::Keyword).map_err(Error::from)?;
     let progress = progress_of(progress.as_ref())?;
@@ -260,13 +230,5 @@ fn sweep_dict<'py>(py: Python<'py>, r: &SweepResult) -> PyResult<Bound<'py, PyDi
     d.set_item("settings", settings_dict(py, &r.spec, r.settle)?)?;
     d.set_item("params", params_dict(py, &ParamSet { params: r.params.clone(), seed: r.spec.base_seed })?)?;
     d.set_item("wall_time_s", r.wall)?;
-    Ok(d)
-}
-
-/// The defaults of `sweep`'s settings (the command line's, [`SWEEP_DEFAULTS`]).
-pub fn sweep_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    let d = settings_dict(py, &SWEEP_DEFAULTS, f64::NAN)?;
-    d.set_item("settle", "from the slowest damped mode of the held pair")?;
-    d.set_item("seed", "params['seed']")?;
     Ok(d)
 }

@@ -1,9 +1,11 @@
-//! The settings of a study and their defaults, typed once: the command
-//! line's defaults are [`DEFAULTS`]'s.
+//! The settings of a study, typed once: the table [`StudySettings`] (one
+//! row per setting: its default, flag, keyword, unit, allowed values and
+//! doc; [`crate::registry`]), and the checked [`StudyConfig`] it becomes
+//! through one `TryFrom`.
 
 use crate::error::SettingsError;
 use crate::run::RunSpec;
-use crate::settings::{finite, grid_steps, run_length, Naming, Setting, Span};
+use crate::settings::{finite, grid_steps, run_length, Naming, Span};
 use crate::{step, Case, StudyError};
 use gearpair::core::{Key, Model, Params, T_IN_RATED};
 
@@ -14,54 +16,58 @@ use gearpair::core::{Key, Model, Params, T_IN_RATED};
 /// and tau = 50 ms holds the mean speed and leaves every mode above 300 Hz alone.
 pub const STUDY_LOAD_C: f64 = 3.0;
 
-/// The scalar defaults of `gearpair study` and of [`StudyConfig::defaults`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Defaults {
-    /// Most realisations per random case.
-    pub realisations: usize,
-    /// Fewest realisations per random case.
-    pub min_realisations: usize,
-    /// Realisations are added in batches of this many.
-    pub batch: usize,
-    /// Target relative 95 % half-width of every sigma.
-    pub tol: f64,
-    /// Record length per realisation after the transient [s].
-    pub duration: f64,
-    /// Output interval [s].
-    pub interval: f64,
-    /// Base seed: realisation r uses seed + r.
-    pub seed: u32,
-    /// Welch segment length [samples].
-    pub nperseg: usize,
-    /// Time history kept for the figures [s].
-    pub snippet: f64,
-    /// Drive torque [N m].
-    pub t_in: f64,
-    /// Cases to run.
-    pub cases: &'static [Case],
-    /// Multiples of te.sigma for the sensitivity of case A's rise.
-    pub te_sigma_scan: &'static [f64],
-    /// Output folder.
-    pub out: &'static str,
-}
+/// Realisations are added in batches of this many.
+pub const BATCH: usize = 8;
 
-/// The defaults: 2 s records after an automatic transient, sampled every
-/// 10 us, 12 to 64 realisations, 2 % target, the paper's drive torque.
-pub const DEFAULTS: Defaults = Defaults {
-    realisations: 64,
-    min_realisations: 12,
-    batch: 8,
-    tol: 0.02,
-    duration: 2.0,
-    interval: 1e-5,
-    seed: 1,
-    nperseg: 16384,
-    snippet: 0.03,
-    t_in: T_IN_RATED,
-    cases: &Case::ALL,
-    te_sigma_scan: &[2.0, 4.0, 8.0],
-    out: "report",
-};
+/// Time history kept for the figures [s].
+pub const SNIPPET: f64 = 0.03;
+
+/// The output folder of `gearpair study` and of the main job.
+pub const OUT: &str = "report";
+
+crate::settings! {
+    /// The settings of a study as a front end takes them (the flags of
+    /// `gearpair study`, the keyword arguments of `gearpair.study`), before
+    /// they are checked: one row per setting, its default the command
+    /// line's. [`StudyConfig::try_from`] checks them.
+    pub struct StudySettings, key StudyKey {
+        /// Most realisations per random case (realisations are added until every sigma is known within --tol)
+        realisations: usize = 64, Realisations, "--realisations",
+            unit "", allowed ">= 2, seed + realisations <= 2^31 - 1", unset "";
+        /// Fewest realisations per random case
+        min_realisations: usize = 12, MinRealisations, "--min-realisations",
+            unit "", allowed ">= 2 (capped at realisations)", unset "";
+        /// Target relative 95% half-width of every sigma
+        tol: f64 = 0.02, Tol, "--tol", unit "", allowed "> 0", unset "";
+        /// Record length per realisation after the transient [s]
+        duration: f64 = 2.0, Duration, "--duration",
+            unit "s", allowed "> 0, at most 2^30 steps of solver.h and 2^23 samples", unset "";
+        /// Start-up transient left out [s] (default: from the slowest damped mode)
+        discard: Option<f64> = None, Discard, "--discard",
+            unit "s", allowed ">= 0, at most 2^30 steps of solver.h",
+            unset "the settling time of the slowest damped mode (to 1e-3), rounded up to 10 ms, at least 50 ms";
+        /// Output interval [s]
+        interval: f64 = 1e-5, Interval, "--interval", unit "s", allowed "> 0, at most 2^30 steps of solver.h", unset "";
+        /// Base seed: realisation r uses seed + r
+        seed: u32 = 1, Seed, "--seed", unit "", allowed "seed + realisations <= 2^31 - 1", unset "";
+        /// Cases to run, comma-separated, from A, B, C, D
+        cases: Vec<Case> = Case::ALL.to_vec(), Cases, "--cases", unit "", allowed "A, B, C, D (at least one)", unset "";
+        /// Drive torque on the pinion [N m]
+        t_in: f64 = T_IN_RATED, TIn, "--t-in", unit "N m", allowed "finite", unset "";
+        /// Welch segment length [samples], a power of two
+        nperseg: usize = 16384, Nperseg, "--nperseg",
+            unit "samples", allowed "a power of two >= 8 (halved for a record too short)", unset "";
+        /// Leave the step-size study out of the report
+        step_study: bool = true, StepStudy, "--no-step-study", unit "", allowed "true, false", unset "";
+        /// Leave out cases A and C at the te.sigma that reproduces Table 4's rise
+        calibration: bool = true, Calibration, "--no-calibration", unit "", allowed "true, false", unset "";
+        /// Leave out cases A and C with the other friction directions (friction.direction ablation)
+        ablation: bool = true, Ablation, "--no-ablation", unit "", allowed "true, false", unset "";
+        /// Multiples of te.sigma for the sensitivity of case A's rise (comma-separated; 0 or empty list: none)
+        te_sigma_scan: Vec<f64> = vec![2.0, 4.0, 8.0], TeSigmaScan, "--te-sigma-scan",
+            unit "", allowed ">= 0 each, te.sigma times each within te.sigma's bounds", unset "";
+    }
+}
 
 /// The study's base parameters: the defaults with `load.c` = [`STUDY_LOAD_C`]
 /// (a dynamometer holding the operating point); `--set load.c=0` undoes it.
@@ -86,8 +92,9 @@ pub struct StudyConfig {
     pub batch: usize,
     /// Target relative half-width of every sigma's 95 % confidence interval.
     pub rel_tol: f64,
-    /// How each realisation is run.
-    pub run: RunSpec,
+    /// How each realisation is run, as set (the transient and the load
+    /// torque may be left to the study: [`StudyConfig::resolve`]).
+    pub run: RunSettings,
     /// Step sizes of the step-size study in the report (empty: none).
     pub step_sizes: Vec<f64>,
     /// Multiples of te.sigma for the sensitivity of case A's rise over B
@@ -101,53 +108,95 @@ pub struct StudyConfig {
     pub progress: bool,
 }
 
+/// How each realisation is to be run, before the study resolves what is
+/// left unset ([`RunSettings::spec`] makes the [`RunSpec`] it runs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSettings {
+    /// Drive torque on the pinion T_in [N m].
+    pub t_in: f64,
+    /// Load torque on the gear [N m]; None: from case B's dynamic balance.
+    pub t_load: Option<f64>,
+    /// Start-up transient left out [s]; None: [`auto_discard`].
+    pub t_discard: Option<f64>,
+    /// Length of the record kept after the transient [s].
+    pub t_record: f64,
+    /// Output interval [s].
+    pub dt_sample: f64,
+    /// Welch segment length [samples], a power of two (shortened for a short record).
+    pub nperseg: usize,
+    /// Length of the time history kept for the figures [s].
+    pub t_snippet: f64,
+}
+
+impl RunSettings {
+    /// The run with the transient, the load torque and the segment length resolved.
+    pub fn spec(&self, t_discard: f64, t_load: f64, nperseg: usize) -> RunSpec {
+        RunSpec {
+            t_in: self.t_in,
+            t_load,
+            t_discard,
+            t_record: self.t_record,
+            dt_sample: self.dt_sample,
+            nperseg,
+            t_snippet: self.t_snippet,
+        }
+    }
+}
+
+/// The transient and the Welch segment length a study runs with ([`StudyConfig::resolve`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Resolved {
+    pub t_discard: f64,
+    pub nperseg: usize,
+}
+
 impl StudyConfig {
-    /// The defaults ([`DEFAULTS`]) on parameters `params`; the transient and
-    /// the load torque are resolved when the study runs.
+    /// The defaults ([`StudySettings::default`]) on parameters `params`;
+    /// the transient and the load torque are resolved when the study runs.
     pub fn defaults(params: Params) -> StudyConfig {
-        let d = DEFAULTS;
+        let d = StudySettings::default();
         StudyConfig {
             params,
-            cases: d.cases.to_vec(),
+            cases: d.cases,
             base_seed: d.seed,
             min_realisations: d.min_realisations,
             max_realisations: d.realisations,
-            batch: d.batch,
+            batch: BATCH,
             rel_tol: d.tol,
-            run: RunSpec {
+            run: RunSettings {
                 t_in: d.t_in,
-                t_load: f64::NAN,
-                t_discard: f64::NAN,
+                t_load: None,
+                t_discard: d.discard,
                 t_record: d.duration,
                 dt_sample: d.interval,
                 nperseg: d.nperseg,
-                t_snippet: d.snippet,
+                t_snippet: SNIPPET,
             },
             step_sizes: step::DEFAULT_STEPS.to_vec(),
-            te_sigma_scan: d.te_sigma_scan.to_vec(),
-            calibrate: true,
-            friction_ablation: true,
+            te_sigma_scan: d.te_sigma_scan,
+            calibrate: d.calibration,
+            friction_ablation: d.ablation,
             progress: true,
         }
     }
 
-    /// Fills in the automatic transient (NaN: [`auto_discard`]) and checks the settings.
-    pub fn resolve(&mut self, model: &Model) -> Result<(), StudyError> {
-        if !self.run.t_discard.is_finite() {
-            self.run.t_discard = auto_discard(model);
-        }
+    /// Checks the settings, and resolves the transient (unset:
+    /// [`auto_discard`]) and the segment length (shortened for a record too short).
+    pub fn resolve(&self, model: &Model) -> Result<Resolved, StudyError> {
+        let t_discard = self.run.t_discard.unwrap_or_else(|| auto_discard(model));
         if self.cases.is_empty() {
             return Err(StudyError::NoCase);
         }
         if !(self.run.dt_sample > 0.0 && self.run.dt_sample.is_finite()) {
             return Err(StudyError::Interval(self.run.dt_sample));
         }
-        let discard_ok = self.run.t_discard >= 0.0; // false for NaN too
+        let discard_ok = t_discard >= 0.0; // false for NaN too
         if !(self.run.t_record > 0.0 && self.run.t_record.is_finite() && discard_ok) {
             return Err(StudyError::Durations);
         }
-        let n = self.run.n_samples();
-        if self.run.nperseg > n {
+        let n = (self.run.t_record / self.run.dt_sample).round() as usize;
+        let mut nperseg = self.run.nperseg;
+        if nperseg > n {
             // Shorter records: the largest power of two giving at least 4 half-overlapping segments.
             let mut s = 8;
             while s * 2 * 5 / 2 <= n {
@@ -156,7 +205,7 @@ impl StudyConfig {
             if s > n {
                 return Err(StudyError::TooShort(n));
             }
-            self.run.nperseg = s;
+            nperseg = s;
         }
         if self.min_realisations < 2 || self.max_realisations < self.min_realisations || self.batch == 0 {
             return Err(StudyError::Realisations { min: self.min_realisations, max: self.max_realisations });
@@ -164,109 +213,77 @@ impl StudyConfig {
         if self.base_seed as u64 + self.max_realisations as u64 > i32::MAX as u64 {
             return Err(StudyError::SeedRange(self.base_seed));
         }
-        Ok(())
+        Ok(Resolved { t_discard, nperseg })
     }
 }
 
-/// The settings of a study as a front end takes them (the flags of
-/// `gearpair study`, the keyword arguments of `gearpair.study`), before
-/// they are checked; [`StudySettings::config`] checks them and makes the
-/// [`StudyConfig`].
+/// Unchecked settings of a study, on its base parameters, to be named in
+/// messages as `naming` says: what [`StudyConfig::try_from`] checks.
 #[derive(Clone, Debug, PartialEq)]
-pub struct StudySettings {
-    /// Most and fewest realisations per random case (the fewest are
-    /// capped at the most).
-    pub realisations: usize,
-    pub min_realisations: usize,
-    /// Target relative 95 % half-width of every sigma (> 0).
-    pub tol: f64,
-    /// Record length after the transient [s] (> 0).
-    pub duration: f64,
-    /// Transient left out [s] (>= 0; None: from the slowest damped mode).
-    pub discard: Option<f64>,
-    /// Output interval [s] (> 0).
-    pub interval: f64,
-    /// Base seed: realisation r uses seed + r.
-    pub seed: u32,
-    pub cases: Vec<Case>,
-    /// Drive torque [N m] (finite).
-    pub t_in: f64,
-    /// Welch segment length [samples] (a power of two >= 8).
-    pub nperseg: usize,
-    /// Run the step-size study.
-    pub step_study: bool,
-    /// Run cases A and C again at the calibrated te.sigma, and with each
-    /// other friction direction.
-    pub calibration: bool,
-    pub ablation: bool,
-    /// Multiples of te.sigma for the sensitivity scan (>= 0; zeros are left out).
-    pub te_sigma_scan: Vec<f64>,
+pub struct Unchecked {
+    pub settings: StudySettings,
+    pub params: Params,
+    pub naming: Naming,
 }
 
 impl StudySettings {
-    /// The command line's defaults ([`DEFAULTS`]).
+    /// The command line's defaults.
     pub fn defaults() -> StudySettings {
-        let d = DEFAULTS;
-        StudySettings {
-            realisations: d.realisations,
-            min_realisations: d.min_realisations,
-            tol: d.tol,
-            duration: d.duration,
-            discard: None,
-            interval: d.interval,
-            seed: d.seed,
-            cases: d.cases.to_vec(),
-            t_in: d.t_in,
-            nperseg: d.nperseg,
-            step_study: true,
-            calibration: true,
-            ablation: true,
-            te_sigma_scan: d.te_sigma_scan.to_vec(),
-        }
+        StudySettings::default()
     }
 
     /// The study of these settings on the base parameters `params`, each
-    /// setting checked; a bad one is named as `naming` says.
+    /// setting checked ([`StudyConfig::try_from`]); a bad one is named as `naming` says.
     pub fn config(&self, params: Params, naming: Naming) -> Result<StudyConfig, SettingsError> {
-        let name = |s: Setting| s.name(naming);
+        StudyConfig::try_from(Unchecked { settings: self.clone(), params, naming })
+    }
+}
+
+impl TryFrom<Unchecked> for StudyConfig {
+    type Error = SettingsError;
+
+    /// Checks every setting and makes the study's configuration.
+    fn try_from(u: Unchecked) -> Result<StudyConfig, SettingsError> {
+        let (s, params, naming) = (&u.settings, u.params, u.naming);
+        let name = |k: StudyKey| k.name(naming);
         let (h, te_sigma) = (params.h, params.te_sigma);
         let mut cfg = StudyConfig::defaults(params);
-        cfg.cases = self.cases.clone();
-        cfg.base_seed = self.seed;
-        cfg.min_realisations = self.min_realisations.min(self.realisations);
-        cfg.max_realisations = self.realisations;
-        if self.tol.is_nan() || self.tol <= 0.0 {
-            return Err(SettingsError::Tol { name: name(Setting::Tol) });
+        cfg.cases = s.cases.clone();
+        cfg.base_seed = s.seed;
+        cfg.min_realisations = s.min_realisations.min(s.realisations);
+        cfg.max_realisations = s.realisations;
+        if s.tol.is_nan() || s.tol <= 0.0 {
+            return Err(SettingsError::Tol { name: name(StudyKey::Tol) });
         }
-        cfg.rel_tol = self.tol;
-        run_length((Setting::Duration, self.duration), self.interval, h, naming)?;
-        cfg.run.t_record = self.duration;
-        cfg.run.dt_sample = self.interval;
-        cfg.run.t_in = finite(name(Setting::TIn), self.t_in)?;
-        if let Some(d) = self.discard {
+        cfg.rel_tol = s.tol;
+        run_length((StudyKey::Duration.names(), s.duration), s.interval, h, naming)?;
+        cfg.run.t_record = s.duration;
+        cfg.run.dt_sample = s.interval;
+        cfg.run.t_in = finite(name(StudyKey::TIn), s.t_in)?;
+        if let Some(d) = s.discard {
             if !(d >= 0.0 && d.is_finite()) {
-                return Err(SettingsError::Discard { name: name(Setting::Discard) });
+                return Err(SettingsError::Discard { name: name(StudyKey::Discard) });
             }
-            grid_steps(name(Setting::Discard), d, h, Span::Advance)?;
-            cfg.run.t_discard = d;
+            grid_steps(name(StudyKey::Discard), d, h, Span::Advance)?;
+            cfg.run.t_discard = Some(d);
         }
-        if !self.nperseg.is_power_of_two() || self.nperseg < 8 {
-            return Err(SettingsError::Nperseg { name: name(Setting::Nperseg), value: self.nperseg });
+        if !s.nperseg.is_power_of_two() || s.nperseg < 8 {
+            return Err(SettingsError::Nperseg { name: name(StudyKey::Nperseg), value: s.nperseg });
         }
-        cfg.run.nperseg = self.nperseg;
-        if !self.step_study {
+        cfg.run.nperseg = s.nperseg;
+        if !s.step_study {
             cfg.step_sizes.clear();
         }
-        cfg.calibrate = self.calibration;
-        cfg.friction_ablation = self.ablation;
-        if self.te_sigma_scan.iter().any(|f| !(f.is_finite() && *f >= 0.0)) {
-            return Err(SettingsError::Scan { name: name(Setting::TeSigmaScan) });
+        cfg.calibrate = s.calibration;
+        cfg.friction_ablation = s.ablation;
+        if s.te_sigma_scan.iter().any(|f| !(f.is_finite() && *f >= 0.0)) {
+            return Err(SettingsError::Scan { name: name(StudyKey::TeSigmaScan) });
         }
-        cfg.te_sigma_scan = self.te_sigma_scan.iter().copied().filter(|f| *f > 0.0).collect();
+        cfg.te_sigma_scan = s.te_sigma_scan.iter().copied().filter(|f| *f > 0.0).collect();
         for &multiple in &cfg.te_sigma_scan {
             // Each multiple's te.sigma within the parameter's bounds, before any case runs.
             Key::TeSigma.var().check(te_sigma * multiple).map_err(|source| SettingsError::ScanBounds {
-                name: name(Setting::TeSigmaScan),
+                name: name(StudyKey::TeSigmaScan),
                 multiple,
                 source,
             })?;

@@ -24,6 +24,7 @@ pub mod info;
 pub mod iso;
 pub mod paramfile;
 pub mod progress;
+pub mod registry;
 pub mod report;
 pub mod run;
 pub mod seed_equations;
@@ -36,7 +37,8 @@ pub mod sweep;
 pub mod wire;
 
 pub use cases::Case;
-pub use config::{StudyConfig, StudySettings, DEFAULTS};
+pub use config::{StudyConfig, StudyKey, StudySettings};
 pub use error::{SettingsError, StudyError};
-pub use settings::{Naming, Setting};
+pub use registry::{Name, Table};
+pub use settings::Naming;
 pub use study::{aggregate, run_case, run_case_on, run_study, run_study_on, Batch, CaseResult, Local, Runner, StudyResult};

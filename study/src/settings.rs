@@ -1,11 +1,12 @@
-//! The settings the front ends take (the command line's flags, the Python
-//! package's keyword arguments), named once for their messages: a
-//! [`Setting`] has a flag (`--te-sigma-scan`) and a keyword
-//! (`te_sigma_scan`), and the checks that both front ends share
-//! ([`crate::config::StudySettings`], [`crate::sweep::SweepSettings`])
-//! name a bad setting as the front end that called them does ([`Naming`]).
+//! The limits and checks the front ends share (the command line's flags,
+//! the Python package's keyword arguments): each setting is named by its
+//! row of the settings tables ([`crate::registry`]: a flag `--te-sigma-scan`
+//! and a keyword `te_sigma_scan`), and a bad one as the front end that
+//! called the check names it ([`Naming`]).
 
+use crate::config::StudyKey;
 use crate::error::SettingsError;
+use crate::registry::Name;
 pub use gearpair::core::integrator::MAX_STEPS_PER_ADVANCE;
 
 /// How a message names a setting.
@@ -16,90 +17,6 @@ pub enum Naming {
     Flag,
     /// As the Python keyword argument, `t_in`.
     Keyword,
-}
-
-/// A setting of `gearpair study`, `sweep`, `simulate` or `step-study` (and
-/// of `gearpair.study`, `.sweep`, `.simulate`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Setting {
-    Realisations,
-    MinRealisations,
-    Tol,
-    Duration,
-    Discard,
-    Interval,
-    Seed,
-    TIn,
-    TLoad,
-    Nperseg,
-    TeSigmaScan,
-    From,
-    To,
-    Points,
-    Spacing,
-    Direction,
-    Cycles,
-    Settle,
-    Window,
-}
-
-impl Setting {
-    pub const ALL: [Setting; 19] = [
-        Setting::Realisations,
-        Setting::MinRealisations,
-        Setting::Tol,
-        Setting::Duration,
-        Setting::Discard,
-        Setting::Interval,
-        Setting::Seed,
-        Setting::TIn,
-        Setting::TLoad,
-        Setting::Nperseg,
-        Setting::TeSigmaScan,
-        Setting::From,
-        Setting::To,
-        Setting::Points,
-        Setting::Spacing,
-        Setting::Direction,
-        Setting::Cycles,
-        Setting::Settle,
-        Setting::Window,
-    ];
-
-    /// The command line's flag and the Python keyword. They differ only in
-    /// form, except for the speed range: `from` is a Python keyword of the
-    /// language, so the range is `from_rpm` and `to_rpm` there.
-    pub const fn names(self) -> (&'static str, &'static str) {
-        match self {
-            Setting::Realisations => ("--realisations", "realisations"),
-            Setting::MinRealisations => ("--min-realisations", "min_realisations"),
-            Setting::Tol => ("--tol", "tol"),
-            Setting::Duration => ("--duration", "duration"),
-            Setting::Discard => ("--discard", "discard"),
-            Setting::Interval => ("--interval", "interval"),
-            Setting::Seed => ("--seed", "seed"),
-            Setting::TIn => ("--t-in", "t_in"),
-            Setting::TLoad => ("--t-load", "t_load"),
-            Setting::Nperseg => ("--nperseg", "nperseg"),
-            Setting::TeSigmaScan => ("--te-sigma-scan", "te_sigma_scan"),
-            Setting::From => ("--from", "from_rpm"),
-            Setting::To => ("--to", "to_rpm"),
-            Setting::Points => ("--points", "points"),
-            Setting::Spacing => ("--spacing", "spacing"),
-            Setting::Direction => ("--direction", "direction"),
-            Setting::Cycles => ("--cycles", "cycles"),
-            Setting::Settle => ("--settle", "settle"),
-            Setting::Window => ("--window", "window"),
-        }
-    }
-
-    /// The setting's name as `naming` writes it.
-    pub const fn name(self, naming: Naming) -> &'static str {
-        match naming {
-            Naming::Flag => self.names().0,
-            Naming::Keyword => self.names().1,
-        }
-    }
 }
 
 /// The most grid steps of solver.h one run may take (a `simulate`, a study's
@@ -154,12 +71,12 @@ pub fn grid_steps(name: &'static str, seconds: f64, h: f64, span: Span) -> Resul
     }
 }
 
-/// A run of `duration` [s] sampled every `interval` [s] at solver.h = `h`
-/// [s], the settings named as `naming` says: both positive and finite, the
+/// A run of `duration` [s] sampled every `interval` [s] (named as the
+/// study's `interval`) at solver.h = `h` [s], the settings named as `naming` says: both positive and finite, the
 /// run and each interval within the steps allowed, and the samples within
 /// [`MAX_SAMPLES`].
-pub fn run_length(duration: (Setting, f64), interval: f64, h: f64, naming: Naming) -> Result<(), SettingsError> {
-    let (d_name, i_name) = (duration.0.name(naming), Setting::Interval.name(naming));
+pub fn run_length(duration: (Name, f64), interval: f64, h: f64, naming: Naming) -> Result<(), SettingsError> {
+    let (d_name, i_name) = (duration.0.get(naming), StudyKey::Interval.name(naming));
     let (duration, interval) = (seconds(d_name, duration.1)?, seconds(i_name, interval)?);
     grid_steps(d_name, duration, h, Span::Run)?;
     grid_steps(i_name, interval, h, Span::Advance)?;
@@ -185,27 +102,5 @@ pub fn finite(name: &'static str, value: f64) -> Result<f64, SettingsError> {
         Ok(value)
     } else {
         Err(SettingsError::NotFinite { name, value })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn flags_and_keywords_are_the_same_name_but_for_the_range() {
-        for s in Setting::ALL {
-            let (flag, keyword) = s.names();
-            let plain = flag.trim_start_matches("--").replace('-', "_");
-            match s {
-                Setting::From | Setting::To => assert_eq!(keyword, format!("{plain}_rpm")),
-                _ => assert_eq!(keyword, plain, "{s:?}"),
-            }
-            assert!(flag.starts_with("--") && !keyword.contains('-'), "{s:?}");
-        }
-        let mut flags: Vec<&str> = Setting::ALL.iter().map(|s| s.names().0).collect();
-        flags.sort();
-        flags.dedup();
-        assert_eq!(flags.len(), Setting::ALL.len(), "every setting once");
     }
 }

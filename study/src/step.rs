@@ -2,8 +2,10 @@
 //! RMS error of the dynamic transmission error against a run with h/8, and
 //! the largest step that does not diverge (the paper's 0.15 ms among them).
 
+use crate::config::StudyKey;
+use crate::registry::WINDOW;
 use crate::run::study_inputs;
-use crate::settings::{grid_steps, run_length, Naming, Setting, Span};
+use crate::settings::{grid_steps, run_length, Naming, Span};
 use crate::signal::std_dev;
 use crate::StudyError;
 use gearpair::core::registry::Key;
@@ -50,14 +52,14 @@ pub struct StepSpec {
 
 impl StepSpec {
     /// The step study a study report holds: the study's steps, transient,
-    /// sampling and base seed, a [`STUDY_WINDOW`] window.
-    pub fn for_study(cfg: &crate::StudyConfig) -> StepSpec {
+    /// sampling (its resolved `run`) and base seed, a [`STUDY_WINDOW`] window.
+    pub fn for_study(cfg: &crate::StudyConfig, run: &crate::run::RunSpec) -> StepSpec {
         StepSpec {
             steps: cfg.step_sizes.clone(),
-            t_in: cfg.run.t_in,
-            t_discard: cfg.run.t_discard,
+            t_in: run.t_in,
+            t_discard: run.t_discard,
             t_window: STUDY_WINDOW,
-            dt_sample: cfg.run.dt_sample,
+            dt_sample: run.dt_sample,
             ref_factor: REF_FACTOR,
             seed: cfg.base_seed,
         }
@@ -142,8 +144,8 @@ fn check(spec: &StepSpec) -> Result<(), StudyError> {
     }
     // The finest run, the reference of the smallest step, bounds the work.
     let h_ref = spec.steps.iter().copied().fold(f64::INFINITY, f64::min) / spec.ref_factor;
-    run_length((Setting::Window, spec.t_window), spec.dt_sample, h_ref, Naming::Flag)?;
-    grid_steps(Setting::Discard.name(Naming::Flag), spec.t_discard, h_ref, Span::Run)?;
+    run_length((WINDOW, spec.t_window), spec.dt_sample, h_ref, Naming::Flag)?;
+    grid_steps(StudyKey::Discard.name(Naming::Flag), spec.t_discard, h_ref, Span::Run)?;
     Ok(())
 }
 

@@ -1,6 +1,7 @@
 //! Running the study: every case over realisations (a model per case,
 //! shared by its realisations), the sensitivity scan and the step study.
 
+use crate::config::Resolved;
 use crate::progress::{self, Progress};
 use crate::run::{dynamic_load_torque, run_realisation, RunSpec, RunStats, Snippet};
 use crate::signal::{self, Estimate, Psd};
@@ -57,6 +58,9 @@ pub struct CaseResult {
 #[derive(Clone, Debug)]
 pub struct StudyResult {
     pub config: StudyConfig,
+    /// How each realisation ran: the configuration's run with the transient,
+    /// the load torque and the segment length resolved.
+    pub run: RunSpec,
     /// The base parameters' model (the core's modal data, mesh frequency).
     pub model: Arc<Model>,
     pub cases: Vec<CaseResult>,
@@ -160,12 +164,12 @@ fn worst_rel_ci(reals: &[RunStats]) -> f64 {
 /// Runs one case over realisations, adding batches until every sigma's
 /// relative CI half-width is below `rel_tol` (or the cap). A deterministic
 /// case runs once.
-pub fn run_case(cfg: &StudyConfig, case: Case) -> Result<CaseResult, StudyError> {
-    run_case_on(cfg, case, &Local)
+pub fn run_case(cfg: &StudyConfig, run: &RunSpec, case: Case) -> Result<CaseResult, StudyError> {
+    run_case_on(cfg, run, case, &Local)
 }
 
 /// [`run_case`] with its realisations run by `runner`.
-pub fn run_case_on(cfg: &StudyConfig, case: Case, runner: &dyn Runner) -> Result<CaseResult, StudyError> {
+pub fn run_case_on(cfg: &StudyConfig, run: &RunSpec, case: Case, runner: &dyn Runner) -> Result<CaseResult, StudyError> {
     let start = Instant::now();
     let base = case.apply(&cfg.params);
     let model = Arc::new(Model::new(&base)?);
@@ -183,7 +187,7 @@ pub fn run_case_on(cfg: &StudyConfig, case: Case, runner: &dyn Runner) -> Result
             cfg.batch.min(cfg.max_realisations - done)
         };
         let seeds: Vec<u32> = (done..done + want).map(|r| cfg.base_seed + r as u32).collect();
-        let got = runner.run(&Batch { case, model: &model, spec: &cfg.run, seeds: seeds.clone(), progress: pb.as_ref() })?;
+        let got = runner.run(&Batch { case, model: &model, spec: run, seeds: seeds.clone(), progress: pb.as_ref() })?;
         if got.len() != want {
             return Err(StudyError::RunnerCount { asked: want, got: got.len() });
         }
@@ -249,7 +253,7 @@ pub fn aggregate(case: Case, params: Params, deterministic: bool, reals: Vec<Run
 /// Every requested case, once each in letter order; a case with the same
 /// settings as one already run (as D is A) reuses its realisations, which
 /// would be identical seed for seed.
-fn run_cases(cfg: &StudyConfig, runner: &dyn Runner) -> Result<Vec<CaseResult>, StudyError> {
+fn run_cases(cfg: &StudyConfig, run: &RunSpec, runner: &dyn Runner) -> Result<Vec<CaseResult>, StudyError> {
     let mut cases: Vec<CaseResult> = Vec::new();
     let mut order = cfg.cases.clone();
     order.sort();
@@ -264,31 +268,31 @@ fn run_cases(cfg: &StudyConfig, runner: &dyn Runner) -> Result<Vec<CaseResult>, 
             cases.push(copy);
             continue;
         }
-        cases.push(run_case_on(cfg, c, runner).map_err(|e| e.in_case(c))?);
+        cases.push(run_case_on(cfg, run, c, runner).map_err(|e| e.in_case(c))?);
     }
     Ok(cases)
 }
 
 /// Sensitivity: case A with larger random TE, few realisations each.
-fn te_sigma_scan(cfg: &StudyConfig, runner: &dyn Runner) -> Result<Vec<(f64, Vec<Estimate>)>, StudyError> {
+fn te_sigma_scan(cfg: &StudyConfig, run: &RunSpec, runner: &dyn Runner) -> Result<Vec<(f64, Vec<Estimate>)>, StudyError> {
     let mut out = Vec::new();
     for &f in &cfg.te_sigma_scan {
         let mut c = cfg.clone();
         c.params.te_sigma = cfg.params.te_sigma * f;
         c.min_realisations = cfg.min_realisations.min(SCAN_REALISATIONS);
         c.max_realisations = c.min_realisations;
-        let r = run_case_on(&c, Case::A, runner).map_err(|e| e.in_case(Case::A))?;
+        let r = run_case_on(&c, run, Case::A, runner).map_err(|e| e.in_case(Case::A))?;
         out.push((c.params.te_sigma, r.sigma));
     }
     Ok(out)
 }
 
 /// Cases A and C of `cfg` with the parameters `params`.
-fn run_variant(cfg: &StudyConfig, label: String, params: Params, runner: &dyn Runner) -> Result<Variant, StudyError> {
+fn run_variant(cfg: &StudyConfig, run: &RunSpec, label: String, params: Params, runner: &dyn Runner) -> Result<Variant, StudyError> {
     let mut c = cfg.clone();
     c.params = params.clone();
-    let a = run_case_on(&c, Case::A, runner).map_err(|e| e.in_case(Case::A))?;
-    let cc = run_case_on(&c, Case::C, runner).map_err(|e| e.in_case(Case::C))?;
+    let a = run_case_on(&c, run, Case::A, runner).map_err(|e| e.in_case(Case::A))?;
+    let cc = run_case_on(&c, run, Case::C, runner).map_err(|e| e.in_case(Case::C))?;
     Ok(Variant { label, params, a, c: cc })
 }
 
@@ -297,7 +301,7 @@ fn has(cases: &[CaseResult], c: Case) -> Option<&CaseResult> {
 }
 
 /// Cases A and C at the te.sigma where A's rise over B is Table 4's (pinion y).
-fn calibrated(cfg: &StudyConfig, cases: &[CaseResult], runner: &dyn Runner) -> Result<Option<Variant>, StudyError> {
+fn calibrated(cfg: &StudyConfig, run: &RunSpec, cases: &[CaseResult], runner: &dyn Runner) -> Result<Option<Variant>, StudyError> {
     let (Some(a), Some(b), Some(_)) = (has(cases, Case::A), has(cases, Case::B), has(cases, Case::C)) else { return Ok(None) };
     if !cfg.calibrate {
         return Ok(None);
@@ -305,11 +309,11 @@ fn calibrated(cfg: &StudyConfig, cases: &[CaseResult], runner: &dyn Runner) -> R
     let target = crate::report::paper::y_ratio(&crate::report::paper::TABLE4);
     let Some((_, sigma_e)) = te_sigma_for_ratio(a, b, cfg.params.te_sigma, target) else { return Ok(None) };
     let label = format!("{}={sigma_e:.4e}", Key::TeSigma.name());
-    run_variant(cfg, label, Params { te_sigma: sigma_e, ..cfg.params.clone() }, runner).map(Some)
+    run_variant(cfg, run, label, Params { te_sigma: sigma_e, ..cfg.params.clone() }, runner).map(Some)
 }
 
 /// Cases A and C with every friction direction other than the base's.
-fn friction_ablation(cfg: &StudyConfig, cases: &[CaseResult], runner: &dyn Runner) -> Result<Vec<Variant>, StudyError> {
+fn friction_ablation(cfg: &StudyConfig, run: &RunSpec, cases: &[CaseResult], runner: &dyn Runner) -> Result<Vec<Variant>, StudyError> {
     if !cfg.friction_ablation || has(cases, Case::A).is_none() || has(cases, Case::C).is_none() {
         return Ok(Vec::new());
     }
@@ -318,7 +322,7 @@ fn friction_ablation(cfg: &StudyConfig, cases: &[CaseResult], runner: &dyn Runne
         .filter(|&&d| d != cfg.params.friction_direction)
         .map(|&d| {
             let label = format!("{}={}", Key::FrictionDirection.name(), d as i32);
-            run_variant(cfg, label, Params { friction_direction: d, ..cfg.params.clone() }, runner)
+            run_variant(cfg, run, label, Params { friction_direction: d, ..cfg.params.clone() }, runner)
         })
         .collect()
 }
@@ -333,24 +337,25 @@ pub fn run_study(cfg: StudyConfig) -> Result<StudyResult, StudyError> {
 /// [`run_study`] with the realisations of the cases, the sensitivity scan
 /// and the variants run by `runner`; the load balance and the step study
 /// run here.
-pub fn run_study_on(mut cfg: StudyConfig, runner: &dyn Runner) -> Result<StudyResult, StudyError> {
+pub fn run_study_on(cfg: StudyConfig, runner: &dyn Runner) -> Result<StudyResult, StudyError> {
     let start = Instant::now();
     let model = Arc::new(Model::new(&cfg.params)?);
-    cfg.resolve(&model)?;
+    let Resolved { t_discard, nperseg } = cfg.resolve(&model)?;
     // One load torque for every case, from the deterministic case B's dynamic balance.
-    let (t_load_static, t_load) = if cfg.run.t_load.is_finite() {
-        (crate::run::study_inputs(&cfg.params, cfg.run.t_in)?.t_load, cfg.run.t_load)
-    } else {
-        let b = Arc::new(Model::new(&Case::B.apply(&cfg.params))?);
-        dynamic_load_torque(&b, cfg.base_seed, cfg.run.t_in, cfg.run.t_discard, LOAD_BALANCE_WINDOW, LOAD_BALANCE_DT)
-            .map_err(|e| e.in_case(Case::B))?
+    let (t_load_static, t_load) = match cfg.run.t_load {
+        Some(t_load) => (crate::run::study_inputs(&cfg.params, cfg.run.t_in)?.t_load, t_load),
+        None => {
+            let b = Arc::new(Model::new(&Case::B.apply(&cfg.params))?);
+            dynamic_load_torque(&b, cfg.base_seed, cfg.run.t_in, t_discard, LOAD_BALANCE_WINDOW, LOAD_BALANCE_DT)
+                .map_err(|e| e.in_case(Case::B))?
+        }
     };
-    cfg.run.t_load = t_load;
-    let cases = run_cases(&cfg, runner)?;
-    let te_sigma_scan = te_sigma_scan(&cfg, runner)?;
-    let calibrated = calibrated(&cfg, &cases, runner)?;
-    let friction_ablation = friction_ablation(&cfg, &cases, runner)?;
-    let step = if cfg.step_sizes.is_empty() { None } else { Some(step::step_study(&cfg.params, &StepSpec::for_study(&cfg))?) };
+    let run = cfg.run.spec(t_discard, t_load, nperseg);
+    let cases = run_cases(&cfg, &run, runner)?;
+    let te_sigma_scan = te_sigma_scan(&cfg, &run, runner)?;
+    let calibrated = calibrated(&cfg, &run, &cases, runner)?;
+    let friction_ablation = friction_ablation(&cfg, &run, &cases, runner)?;
+    let step = if cfg.step_sizes.is_empty() { None } else { Some(step::step_study(&cfg.params, &StepSpec::for_study(&cfg, &run))?) };
     Ok(StudyResult {
         natural_frequencies: model.natural_frequencies(),
         slowest_decay: model.slowest_decay(),
@@ -359,6 +364,7 @@ pub fn run_study_on(mut cfg: StudyConfig, runner: &dyn Runner) -> Result<StudyRe
         t_load,
         t_load_static,
         config: cfg,
+        run,
         cases,
         step,
         te_sigma_scan,

@@ -8,7 +8,7 @@ use gearpair_study::run::RunStats;
 use gearpair_study::sweep::wire as sweep_wire;
 use gearpair_study::sweep::{
     run_sweep, run_sweep_on, sweep_base_params, Direction, LocalSweep, SweepError, SweepPlan, SweepResult, SweepRunner, SweepSpec,
-    SweepTask, TaskResult, SWEEP_DEFAULTS,
+    SweepTask, TaskResult,
 };
 use gearpair_study::wire::{outcome_from_bytes, run_task_bytes, Task};
 use gearpair_study::{config, run_study, run_study_on, Batch, Case, Runner, StudyConfig, StudyError, StudyResult};
@@ -116,7 +116,16 @@ impl SweepRunner for SweepViaBytes {
 }
 
 fn sweep_spec(direction: Direction) -> SweepSpec {
-    SweepSpec { from_rpm: 1000.0, to_rpm: 3000.0, points: 3, cycles: 10, realisations: 2, direction, progress: false, ..SWEEP_DEFAULTS }
+    SweepSpec {
+        from_rpm: 1000.0,
+        to_rpm: 3000.0,
+        points: 3,
+        cycles: 10,
+        realisations: 2,
+        direction,
+        progress: false,
+        ..SweepSpec::default()
+    }
 }
 
 /// The sweep's figures as text ({:?} of f64 reads back to the same bits).

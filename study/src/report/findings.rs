@@ -141,7 +141,7 @@ impl<'a> Analysis<'a> {
     pub fn new(res: &'a StudyResult) -> Analysis<'a> {
         let f_m = res.f_mesh_nominal;
         let read = res.cases.iter().map(|c| (c.case, (0..6).map(|k| readout(&c.psd[k], f_m)).collect())).collect();
-        let sp = SeedPair::new(&res.model, res.config.run.t_in);
+        let sp = SeedPair::new(&res.model, res.run.t_in);
         let t = paper::PAPER;
         let consistency =
             Consistency { rows: table3_rows(&t, &sp, res.case(Case::C).map(|c| &c.sigma[..])), t4: scales(&t.t4), t5: scales(&t.t5) };

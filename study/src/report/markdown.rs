@@ -76,7 +76,7 @@ fn setup(w: &mut String, res: &StudyResult) {
     let _ = writeln!(
         w,
         "- Inputs: T_in = {} N m on the pinion, T_load = {:.3} N m on the gear, the same in every case: the quasi-static balance (T_in r_bg/r_bp less the mean friction loss over a mesh cycle, balanced_load_torque) gives {:.3} N m; it is corrected by J_e ᾱ_p r_bg/r_bp, with ᾱ_p the mean pinion angular acceleration of a 0.2 s run of case B, twice, so the deterministic pair keeps its speed on average in the dynamic run too. Initial speed {:.1} rpm, so f_m = z_p n_p / 60 = {:.1} Hz.",
-        cfg.run.t_in,
+        res.run.t_in,
         res.t_load,
         res.t_load_static,
         p.omega0 * 60.0 / (2.0 * std::f64::consts::PI),
@@ -98,17 +98,17 @@ fn setup(w: &mut String, res: &StudyResult) {
         1e3 / rate,
         rate,
         1e3 * (1000f64).ln() / rate,
-        sig(cfg.run.t_discard * 1e3, 3)
+        sig(res.run.t_discard * 1e3, 3)
     );
     let psd0 = &res.cases[0].psd[0];
     let _ = writeln!(
         w,
         "- Each realisation: RK4 with h = {} s, outputs every {} s over {} s after the transient ({} samples). Welch PSD: Hann window, {} samples per segment (df = {:.2} Hz), 50 % overlap, {} segments per realisation, one-sided, averaged over realisations.",
         p.h,
-        cfg.run.dt_sample,
-        cfg.run.t_record,
-        cfg.run.n_samples(),
-        cfg.run.nperseg,
+        res.run.dt_sample,
+        res.run.t_record,
+        res.run.n_samples(),
+        res.run.nperseg,
         psd0.df,
         psd0.segments
     );
@@ -167,7 +167,7 @@ fn table3(w: &mut String, res: &StudyResult) {
             sig(c.sigma[4].mean, 4),
             sig((0..6).map(ratio).fold(f64::INFINITY, f64::min), 2),
             sig((0..6).map(ratio).fold(0.0, f64::max), 2),
-            res.config.run.t_in,
+            res.run.t_in,
             (2.0 * std::f64::consts::PI * res.f_mesh_nominal).powi(2) * 1e-6
         );
     } else {

@@ -41,7 +41,7 @@ pub mod wire;
 
 use crate::error::{SettingsError, Short};
 use crate::iso::{Deviations, IsoResonance};
-use crate::settings::{Naming, Setting, MAX_POINTS, MAX_RUN_STEPS, MAX_STEPS_PER_ADVANCE};
+use crate::settings::{Naming, MAX_POINTS, MAX_RUN_STEPS, MAX_STEPS_PER_ADVANCE};
 use crate::signal::Estimate;
 use gearpair::core::integrator::balanced_load_torque;
 use gearpair::core::{DriveMode, ParamError, Params, SimError, T_IN_RATED};
@@ -171,8 +171,8 @@ pub struct SweepSpec {
     /// Mesh cycles recorded per speed.
     pub cycles: usize,
     /// Settling time per speed, and the length of each ramp between speeds
-    /// [s]; NaN: [`auto_settle`].
-    pub settle: f64,
+    /// [s]; None: [`auto_settle`].
+    pub settle: Option<f64>,
     /// Realisations of a random case (a deterministic one runs once).
     pub realisations: usize,
     /// Realisation r uses seed base_seed + r.
@@ -183,22 +183,26 @@ pub struct SweepSpec {
     pub progress: bool,
 }
 
-/// The defaults of `gearpair sweep`: the paper's pair from 500 to 9000 rpm
-/// in 100 rpm steps (its mesh mode of 3722 Hz is at 6767 rpm), both
-/// directions, 100 mesh cycles per speed, 8 realisations.
-pub const SWEEP_DEFAULTS: SweepSpec = SweepSpec {
-    from_rpm: 500.0,
-    to_rpm: 9000.0,
-    points: 86,
-    spacing: Spacing::Lin,
-    direction: Direction::Both,
-    cycles: 100,
-    settle: f64::NAN,
-    realisations: 8,
-    base_seed: 1,
-    t_in: T_IN_RATED,
-    progress: true,
-};
+impl Default for SweepSpec {
+    /// The defaults of `gearpair sweep` ([`SweepSettings::default`]) with
+    /// the default parameters' seed (1) as the base seed.
+    fn default() -> SweepSpec {
+        let d = SweepSettings::default();
+        SweepSpec {
+            from_rpm: d.from_rpm,
+            to_rpm: d.to_rpm,
+            points: d.points,
+            spacing: d.spacing,
+            direction: d.direction,
+            cycles: d.cycles,
+            settle: d.settle,
+            realisations: d.realisations,
+            base_seed: d.seed.unwrap_or(1),
+            t_in: d.t_in,
+            progress: true,
+        }
+    }
+}
 
 impl SweepSpec {
     /// The speeds [rpm], ascending.
@@ -222,66 +226,83 @@ pub fn sweep_base_params() -> Params {
     Params { drive_mode: DriveMode::Speed, ..Params::default() }
 }
 
-/// The settings of a sweep as a front end takes them (the flags of
-/// `gearpair sweep`, the keyword arguments of `gearpair.sweep`), before they
-/// are checked; [`SweepSettings::spec`] checks them and makes the [`SweepSpec`].
+crate::settings! {
+    /// The settings of a sweep as a front end takes them (the flags of
+    /// `gearpair sweep`, the keyword arguments of `gearpair.sweep`), before
+    /// they are checked: one row per setting, its default the command
+    /// line's (the paper's pair from 500 to 9000 rpm in 100 rpm steps, its
+    /// mesh mode of 3722 Hz at 6767 rpm, both directions, 100 mesh cycles
+    /// per speed, 8 realisations). [`SweepSpec::try_from`] checks them.
+    pub struct SweepSettings, key SweepKey {
+        /// Lowest pinion speed [rpm]
+        from_rpm: f64 = 500.0, From, "--from", unit "rpm", allowed "> 0, finite, below to_rpm", unset "";
+        /// Highest pinion speed [rpm]
+        to_rpm: f64 = 9000.0, To, "--to",
+            unit "rpm", allowed "finite, above from_rpm, at least 10 steps of solver.h per mesh cycle", unset "";
+        /// Number of speeds from --from to --to
+        points: usize = 86, Points, "--points", unit "", allowed "2 to 10000", unset "";
+        /// Spacing of the speeds: lin or log
+        spacing: Spacing = Spacing::Lin, Spacing, "--spacing", unit "", allowed "lin, log", unset "";
+        /// up or down (each speed from the final state of the previous one), both (the two in parallel), or independent (each speed from static equilibrium, the speeds in parallel)
+        direction: Direction = Direction::Both, Direction, "--direction", unit "", allowed "up, down, both, independent", unset "";
+        /// Mesh cycles recorded per speed
+        cycles: usize = 100, Cycles, "--cycles", unit "", allowed ">= 1, the record at from_rpm within 2^30 steps of solver.h", unset "";
+        /// Settling time per speed, and length of the ramp between speeds [s] (default: the slowest damped mode of the held pair to 1e-3)
+        settle: Option<f64> = None, Settle, "--settle",
+            unit "s", allowed ">= 0, finite, within 2^30 steps of solver.h",
+            unset "the settling time of the slowest damped mode of the held pair (to 1e-3), rounded up to 10 ms";
+        /// Realisations of a random case (a deterministic case runs once)
+        realisations: usize = 8, Realisations, "--realisations", unit "", allowed ">= 1, seed + realisations <= 2^31 - 1", unset "";
+        /// Base seed: realisation r uses seed + r (default: the parameter `seed`)
+        seed: Option<u32> = None, Seed, "--seed", unit "", allowed "seed + realisations <= 2^31 - 1", unset "the parameter `seed`";
+        /// Drive torque on the pinion [N m]: the gear's load balances it at every speed
+        t_in: f64 = T_IN_RATED, TIn, "--t-in", unit "N m", allowed "> 0, finite", unset "";
+    }
+}
+
+/// Unchecked settings of a sweep, with the parameter `seed` (the base seed
+/// unless `seed` is set), to be named in messages as `naming` says: what
+/// [`SweepSpec::try_from`] checks.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SweepSettings {
-    pub from_rpm: f64,
-    pub to_rpm: f64,
-    pub points: usize,
-    pub spacing: Spacing,
-    pub direction: Direction,
-    pub cycles: usize,
-    /// Settling time [s] (None: [`auto_settle`]).
-    pub settle: Option<f64>,
-    pub realisations: usize,
-    /// Base seed (None: the parameter `seed`).
-    pub seed: Option<u32>,
-    pub t_in: f64,
+pub struct Unchecked {
+    pub settings: SweepSettings,
+    pub param_seed: u32,
+    pub naming: Naming,
 }
 
 impl SweepSettings {
-    /// The command line's defaults ([`SWEEP_DEFAULTS`]).
+    /// The command line's defaults.
     pub fn defaults() -> SweepSettings {
-        let d = SWEEP_DEFAULTS;
-        SweepSettings {
-            from_rpm: d.from_rpm,
-            to_rpm: d.to_rpm,
-            points: d.points,
-            spacing: d.spacing,
-            direction: d.direction,
-            cycles: d.cycles,
-            settle: None,
-            realisations: d.realisations,
-            seed: None,
-            t_in: d.t_in,
-        }
+        SweepSettings::default()
     }
 
-    /// The sweep of these settings, each checked ([`SweepSpec::check`]);
-    /// `param_seed` (the parameter `seed`) is the base seed unless `seed`
-    /// is given; a bad setting is named as `naming` says. The parameters
-    /// are checked against the settings when the sweep runs.
+    /// The sweep of these settings, each checked ([`SweepSpec::try_from`]).
     pub fn spec(&self, param_seed: u32, naming: Naming) -> Result<SweepSpec, SettingsError> {
-        if let Some(value) = self.settle.filter(|x| x.is_nan()) {
-            // NaN means "automatic" inside a SweepSpec; given, it is refused.
-            return Err(SettingsError::Settle { name: Setting::Settle.name(naming), value });
-        }
+        SweepSpec::try_from(Unchecked { settings: self.clone(), param_seed, naming })
+    }
+}
+
+impl TryFrom<Unchecked> for SweepSpec {
+    type Error = SettingsError;
+
+    /// Checks every setting ([`SweepSpec::check`]) and makes the sweep's
+    /// settings. The parameters are checked against them when the sweep runs.
+    fn try_from(u: Unchecked) -> Result<SweepSpec, SettingsError> {
+        let s = u.settings;
         let spec = SweepSpec {
-            from_rpm: self.from_rpm,
-            to_rpm: self.to_rpm,
-            points: self.points,
-            spacing: self.spacing,
-            direction: self.direction,
-            cycles: self.cycles,
-            settle: self.settle.unwrap_or(f64::NAN),
-            realisations: self.realisations,
-            base_seed: self.seed.unwrap_or(param_seed),
-            t_in: self.t_in,
-            progress: SWEEP_DEFAULTS.progress,
+            from_rpm: s.from_rpm,
+            to_rpm: s.to_rpm,
+            points: s.points,
+            spacing: s.spacing,
+            direction: s.direction,
+            cycles: s.cycles,
+            settle: s.settle,
+            realisations: s.realisations,
+            base_seed: s.seed.unwrap_or(u.param_seed),
+            t_in: s.t_in,
+            progress: true,
         };
-        spec.check(naming)?;
+        spec.check(u.naming)?;
         Ok(spec)
     }
 }
@@ -290,37 +311,36 @@ impl SweepSpec {
     /// Checks the settings alone (the parameters are checked against them
     /// by [`plan::SweepPlan::new`]); a bad one is named as `naming` says.
     pub fn check(&self, naming: Naming) -> Result<(), SettingsError> {
-        let name = |s: Setting| s.name(naming);
-        for (s, value) in [(Setting::From, self.from_rpm), (Setting::To, self.to_rpm)] {
+        let name = |k: SweepKey| k.name(naming);
+        for (k, value) in [(SweepKey::From, self.from_rpm), (SweepKey::To, self.to_rpm)] {
             if !(value > 0.0 && value.is_finite()) {
-                return Err(SettingsError::Speed { name: name(s), value });
+                return Err(SettingsError::Speed { name: name(k), value });
             }
         }
         if self.from_rpm >= self.to_rpm {
-            let (from, to, direction) = (name(Setting::From), name(Setting::To), name(Setting::Direction));
+            let (from, to, direction) = (name(SweepKey::From), name(SweepKey::To), name(SweepKey::Direction));
             return Err(SettingsError::Range { from, to, direction, from_rpm: self.from_rpm, to_rpm: self.to_rpm });
         }
         if self.points < 2 {
-            return Err(SettingsError::Points { name: name(Setting::Points), value: self.points });
+            return Err(SettingsError::Points { name: name(SweepKey::Points), value: self.points });
         }
         if self.points > MAX_POINTS {
-            return Err(SettingsError::TooManyPoints { name: name(Setting::Points), value: self.points, max: MAX_POINTS });
+            return Err(SettingsError::TooManyPoints { name: name(SweepKey::Points), value: self.points, max: MAX_POINTS });
         }
         if self.cycles == 0 {
-            return Err(SettingsError::Cycles { name: name(Setting::Cycles), value: self.cycles });
+            return Err(SettingsError::Cycles { name: name(SweepKey::Cycles), value: self.cycles });
         }
         if self.realisations == 0 {
-            return Err(SettingsError::Realisations { name: name(Setting::Realisations), value: self.realisations });
+            return Err(SettingsError::Realisations { name: name(SweepKey::Realisations), value: self.realisations });
         }
-        let settle_ok = self.settle.is_nan() || (self.settle >= 0.0 && self.settle.is_finite()); // NaN: automatic
-        if !settle_ok {
-            return Err(SettingsError::Settle { name: name(Setting::Settle), value: self.settle });
+        if let Some(value) = self.settle.filter(|v| !(*v >= 0.0 && v.is_finite())) {
+            return Err(SettingsError::Settle { name: name(SweepKey::Settle), value });
         }
         if !(self.t_in > 0.0 && self.t_in.is_finite()) {
-            return Err(SettingsError::Torque { name: name(Setting::TIn), value: self.t_in });
+            return Err(SettingsError::Torque { name: name(SweepKey::TIn), value: self.t_in });
         }
         if self.base_seed as u64 + self.realisations as u64 > i32::MAX as u64 {
-            return Err(SettingsError::SeedRange { name: name(Setting::Seed), value: self.base_seed });
+            return Err(SettingsError::SeedRange { name: name(SweepKey::Seed), value: self.base_seed });
         }
         Ok(())
     }
@@ -407,11 +427,7 @@ fn check_params(spec: &SweepSpec, p: &Params, modes: &Modes) -> Result<(), Sweep
 
 /// The settling time per speed [s]: the one `spec` sets, or [`auto_settle`].
 pub fn settle_of(spec: &SweepSpec, held: &Modes) -> f64 {
-    if spec.settle.is_finite() {
-        spec.settle
-    } else {
-        auto_settle(held)
-    }
+    spec.settle.unwrap_or_else(|| auto_settle(held))
 }
 
 /// The settling time of a sweep's speeds: the slowest damped mode of the

@@ -115,7 +115,7 @@ pub fn run_task_bytes(task: &[u8]) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sweep::{sweep_base_params, Direction, SweepPlan, SweepSpec, SWEEP_DEFAULTS};
+    use crate::sweep::{sweep_base_params, Direction, SweepPlan, SweepSpec};
 
     fn plan(direction: Direction) -> SweepPlan {
         let spec = SweepSpec {
@@ -126,7 +126,7 @@ mod tests {
             realisations: 2,
             direction,
             progress: false,
-            ..SWEEP_DEFAULTS
+            ..SweepSpec::default()
         };
         SweepPlan::new(&sweep_base_params(), &spec).unwrap()
     }

@@ -1,0 +1,59 @@
+# Generated from the settings tables of the study crate (study/src/registry.rs);
+# rewrite with: GEARPAIR_WRITE_DOCS=1 cargo test -p gearpair-study --test settings_docs
+from collections.abc import Callable
+from os import PathLike
+from typing import Any
+
+__version__: str
+
+def parameters() -> list[dict[str, Any]]: ...
+def inputs() -> list[dict[str, Any]]: ...
+def outputs() -> list[dict[str, Any]]: ...
+def simulate(
+    duration: float,
+    interval: float,
+    params: dict[str, float | int | bool] | None = None,
+    outputs: list[str] | None = None,
+    inputs: dict[str, Any] | None = None,
+) -> dict[str, Any]: ...
+def study(
+    *,
+    client: Any = None,
+    progress: bool | Callable[[str, int, int], object] = True,
+    params: dict[str, float | int | bool] | None = None,
+    realisations: int = 64,
+    min_realisations: int = 12,
+    tol: float = 0.02,
+    duration: float = 2.0,
+    discard: float | None = None,
+    interval: float = 1e-05,
+    seed: int = 1,
+    cases: list[str] = ["A", "B", "C", "D"],
+    t_in: float = 2340.7,
+    nperseg: int = 16384,
+    step_study: bool = True,
+    calibration: bool = True,
+    ablation: bool = True,
+    te_sigma_scan: list[float] = [2.0, 4.0, 8.0],
+    out: str | PathLike[str] | None = None,
+    command: str | None = None,
+) -> dict[str, Any]: ...
+def sweep(
+    *,
+    client: Any = None,
+    progress: bool | Callable[[str, int, int], object] = True,
+    params: dict[str, float | int | bool] | None = None,
+    from_rpm: float = 500.0,
+    to_rpm: float = 9000.0,
+    points: int = 86,
+    spacing: str = "lin",
+    direction: str = "both",
+    cycles: int = 100,
+    settle: float | None = None,
+    realisations: int = 8,
+    seed: int | None = None,
+    t_in: float = 2340.7,
+    linear_only: bool = False,
+    out: str | PathLike[str] | None = None,
+    command: str | None = None,
+) -> dict[str, Any]: ...
