@@ -23,6 +23,7 @@ def study(
     params: dict[str, float | int | bool] | None = None,
     realisations: int = 64,
     min_realisations: int = 12,
+    batch: int = 8,
     tol: float = 0.02,
     duration: float = 2.0,
     discard: float | None = None,

@@ -121,7 +121,8 @@ def cli_study_error(cli, *args):
 
 @pytest.mark.parametrize("kw,flag", [({"nperseg": 1000}, "--nperseg=1000"), ({"tol": -1.0}, "--tol=-1"),
                                      ({"duration": 0.0}, "--duration=0"), ({"discard": -1.0}, "--discard=-1"),
-                                     ({"duration": 1e300}, "--duration=1e300"), ({"discard": 1e300}, "--discard=1e300")])  # fmt: skip
+                                     ({"duration": 1e300}, "--duration=1e300"), ({"discard": 1e300}, "--discard=1e300"),
+                                     ({"batch": 0}, "--batch=0")])  # fmt: skip
 def test_bad_study_settings_raise_value_error_with_the_clis_message(cli, kw, flag):
     with pytest.raises(ValueError) as e:
         gearpair.study(progress=False, **kw)

@@ -16,9 +16,6 @@ use gearpair::core::{Key, Model, Params, T_IN_RATED};
 /// and tau = 50 ms holds the mean speed and leaves every mode above 300 Hz alone.
 pub const STUDY_LOAD_C: f64 = 3.0;
 
-/// Realisations are added in batches of this many.
-pub const BATCH: usize = 8;
-
 /// Time history kept for the figures [s].
 pub const SNIPPET: f64 = 0.03;
 
@@ -37,6 +34,8 @@ crate::settings! {
         /// Fewest realisations per random case
         min_realisations: usize = 12, MinRealisations, "--min-realisations",
             unit "", allowed ">= 2 (capped at realisations)", unset "";
+        /// Realisations added at a time after the fewest, until --tol is met (more keep more Dask workers busy)
+        batch: usize = 8, Batch, "--batch", unit "", allowed ">= 1", unset "";
         /// Target relative 95% half-width of every sigma
         tol: f64 = 0.02, Tol, "--tol", unit "", allowed "> 0", unset "";
         /// Record length per realisation after the transient [s]
@@ -161,7 +160,7 @@ impl StudyConfig {
             base_seed: d.seed,
             min_realisations: d.min_realisations,
             max_realisations: d.realisations,
-            batch: BATCH,
+            batch: d.batch,
             rel_tol: d.tol,
             run: RunSettings {
                 t_in: d.t_in,
@@ -252,6 +251,10 @@ impl TryFrom<Unchecked> for StudyConfig {
         cfg.base_seed = s.seed;
         cfg.min_realisations = s.min_realisations.min(s.realisations);
         cfg.max_realisations = s.realisations;
+        if s.batch == 0 {
+            return Err(SettingsError::Realisations { name: name(StudyKey::Batch), value: s.batch });
+        }
+        cfg.batch = s.batch;
         if s.tol.is_nan() || s.tol <= 0.0 {
             return Err(SettingsError::Tol { name: name(StudyKey::Tol) });
         }

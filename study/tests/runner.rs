@@ -11,7 +11,7 @@ use gearpair_study::sweep::{
     SweepTask, TaskResult,
 };
 use gearpair_study::wire::{outcome_from_bytes, run_task_bytes, Task};
-use gearpair_study::{config, run_study, run_study_on, Batch, Case, Runner, StudyConfig, StudyError, StudyResult};
+use gearpair_study::{config, run_study, run_study_on, Batch, Case, Naming, Runner, StudyConfig, StudyError, StudyResult, StudySettings};
 use std::sync::Mutex;
 
 /// Runs each realisation from its task bytes, last seed first, and keeps
@@ -83,6 +83,34 @@ fn realisations_run_through_bytes_give_bitwise_the_local_study() {
         expected.extend([vec![1, 2, 3], vec![4, 5]]);
     }
     assert_eq!(batches, expected);
+}
+
+/// The setting `batch` sets how many realisations each batch after the
+/// fewest adds; 0 is refused, named as the front end names it.
+#[test]
+fn the_batch_setting_sizes_the_batches_after_the_fewest() {
+    let settings = StudySettings {
+        cases: vec![Case::A],
+        realisations: 6,
+        min_realisations: 2,
+        tol: 1e-9,
+        duration: 0.1,
+        nperseg: 1024,
+        ..StudySettings::default()
+    };
+    for (batch, expected) in [(1, vec![vec![1, 2], vec![3], vec![4], vec![5], vec![6]]), (3, vec![vec![1, 2], vec![3, 4, 5], vec![6]])] {
+        let mut cfg =
+            StudySettings { batch, step_study: false, calibration: false, ablation: false, te_sigma_scan: vec![], ..settings.clone() }
+                .config(config::study_base_params(), Naming::Flag)
+                .unwrap();
+        cfg.progress = false;
+        let runner = ViaBytes { batches: Mutex::new(Vec::new()) };
+        run_study_on(cfg, &runner).unwrap();
+        assert_eq!(runner.batches.into_inner().unwrap(), expected, "batch {batch}");
+    }
+    let zero = StudySettings { batch: 0, ..settings };
+    assert_eq!(zero.config(config::study_base_params(), Naming::Flag).unwrap_err().to_string(), "--batch 0: at least 1");
+    assert_eq!(zero.config(config::study_base_params(), Naming::Keyword).unwrap_err().to_string(), "batch 0: at least 1");
 }
 
 /// A runner that loses a result is caught, not aggregated.
