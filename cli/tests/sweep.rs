@@ -6,7 +6,7 @@
 
 use gearpair::core::{Model, Params, StiffnessModel, T_IN_RATED};
 use gearpair_study::iso::{IsoResonance, N_MAIN_UPPER};
-use gearpair_study::sweep::analysis::{self, bands, max_contact_loss, onset_estimate};
+use gearpair_study::sweep::analysis::{self, bands, curve_columns, max_contact_loss, onset_estimate, SweepAnalysis, PEAKS};
 use gearpair_study::sweep::linear::Modes;
 use gearpair_study::sweep::point::{DTE_RMS, KV_PEAK, LINE_1, METRICS};
 use gearpair_study::sweep::{rad_per_s, run_sweep, sweep_base_params, Direction, Leg, SweepResult, SweepSettings, SweepSpec};
@@ -64,6 +64,28 @@ fn default_damping() -> &'static SweepResult {
     R.get_or_init(|| {
         run_sweep(&rigid_iso(Params::default().zeta_mesh), &spec(2000.0, 4000.0, 100.0, Direction::Both)).expect("the sweep runs")
     })
+}
+
+/// The analysis, computed once, holds per curve what the report and the
+/// Python results read: the peaks, the contact loss, the CSV's columns;
+/// and the bands of both directions.
+#[test]
+fn the_sweep_analysis_holds_each_curves_figures_and_the_bands() {
+    for r in [damped(), default_damping()] {
+        let a = SweepAnalysis::new(r);
+        assert_eq!(a.curves.iter().map(|c| c.leg).collect::<Vec<_>>(), r.curves.iter().map(|c| c.leg).collect::<Vec<_>>());
+        for (c, ca) in r.curves.iter().zip(&a.curves) {
+            assert_eq!(ca.columns, curve_columns(r, c));
+            let peaks: Vec<_> = PEAKS.iter().map(|&k| (k, analysis::peak(c, k, &r.iso))).collect();
+            assert_eq!(ca.peaks, peaks);
+            assert_eq!(ca.max_contact_loss, max_contact_loss(c));
+            assert_eq!(ca.loss_rpm.is_empty(), ca.max_contact_loss == 0.0);
+        }
+        assert_eq!(a.bands, Some(bands(r)));
+        assert!(a.onset.is_some() && a.superharmonic.is_some());
+    }
+    let up = run_sweep(&rigid_iso(ZETA_CONTACT_KEPT), &spec(3000.0, 3200.0, 100.0, Direction::Up)).unwrap();
+    assert_eq!(SweepAnalysis::new(&up).bands, None, "one direction: no band");
 }
 
 #[test]

@@ -9,8 +9,9 @@ use crate::error::Error;
 use crate::runner::{Raised, SubmitSweep};
 use gearpair::core::ParamSet;
 use gearpair_study::iso::{Deviations, IsoResonance};
-use gearpair_study::report::sweep::{curve_columns, write_sweep, Values};
+use gearpair_study::report::sweep::write_sweep;
 use gearpair_study::report::NoFigures;
+use gearpair_study::sweep::analysis::{column, SweepAnalysis, Values};
 use gearpair_study::sweep::linear::Modes;
 use gearpair_study::sweep::point::METRICS;
 use gearpair_study::sweep::{run_sweep, run_sweep_on, sweep_base_params, LocalSweep, SweepError, SweepResult, SweepSettings, SweepSpec};
@@ -193,12 +194,13 @@ fn settings_dict<'py>(py: Python<'py>, s: &SweepSpec, settle: f64) -> PyResult<B
     Ok(d)
 }
 
-/// The columns of sweep.csv for each curve, by the CSV's direction names.
-fn curves_dict<'py>(py: Python<'py>, r: &SweepResult) -> PyResult<Bound<'py, PyDict>> {
+/// The columns of sweep.csv for each curve (as the analysis `a` holds
+/// them), by the CSV's direction names.
+fn curves_dict<'py>(py: Python<'py>, a: SweepAnalysis) -> PyResult<Bound<'py, PyDict>> {
     let curves = PyDict::new(py);
-    for c in &r.curves {
+    for c in a.curves {
         let cols = PyDict::new(py);
-        for col in curve_columns(r, c) {
+        for col in c.columns {
             match col.values {
                 Values::Text(v) => cols.set_item(col.name, v)?,
                 Values::Plain(v) | Values::Exponent(v) => cols.set_item(col.name, v.into_pyarray(py))?,
@@ -213,12 +215,12 @@ fn curves_dict<'py>(py: Python<'py>, r: &SweepResult) -> PyResult<Bound<'py, PyD
 /// names, units and scales, ISO's figures and the modes, the seeds.
 fn sweep_dict<'py>(py: Python<'py>, r: &SweepResult) -> PyResult<Bound<'py, PyDict>> {
     let d = linear_dict(py, &r.iso, &r.deviations, &r.free, &r.held)?;
-    d.set_item("curves", curves_dict(py, r)?)?;
+    d.set_item("curves", curves_dict(py, SweepAnalysis::new(r))?)?;
     let metrics = PyList::empty(py);
     for (k, m) in METRICS.iter().enumerate() {
         let md = PyDict::new(py);
         md.set_item("name", m.name)?;
-        md.set_item("column", gearpair_study::report::sweep::column(k))?;
+        md.set_item("column", column(k))?;
         md.set_item("unit", m.unit)?;
         md.set_item("scale", m.scale)?;
         metrics.append(md)?;

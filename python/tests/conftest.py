@@ -29,7 +29,7 @@ def _reference(env: str, default: Path, build: str) -> Path:
 
 @pytest.fixture(scope="session")
 def cli() -> Path:
-    return _reference("GEARPAIR_CLI", REPO / "target" / "release" / "gearpair", "cargo build --release -p gearpair-study")
+    return _reference("GEARPAIR_CLI", REPO / "target" / "release" / "gearpair", "cargo build --release -p gearpair-cli")
 
 
 @pytest.fixture(scope="session")

@@ -5,79 +5,27 @@
 use super::format::sig;
 use super::ReportError;
 use super::{Drawn, FigureWriter};
-use crate::iso::{self, IsoResonance, Range};
-use crate::sweep::analysis::{self, Band, OnsetEstimate, BAND_TOL, SUPERHARMONIC_WINDOW};
+use crate::iso::{self, IsoResonance};
+pub use crate::sweep::analysis::{column, curve_columns, Column, Values};
+use crate::sweep::analysis::{Band, Peak, SweepAnalysis, BAND_TOL, SUPERHARMONIC_WINDOW};
 use crate::sweep::linear::Modes;
-use crate::sweep::point::{DTE_RMS, KV_PEAK, KV_RMS, METRICS};
-use crate::sweep::{Curve, Leg, PointResult, SweepResult};
+use crate::sweep::{Curve, Leg, SweepResult};
 use gearpair::core::Model;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// The CSV column of a figure: its name and unit ("dte_rms_um", "kv_peak").
-pub fn column(k: usize) -> String {
-    let m = &METRICS[k];
-    let unit = m.unit.replace("/s^2", "_s2").replace(' ', "");
-    if unit.is_empty() {
-        m.name.to_string()
-    } else {
-        format!("{}_{unit}", m.name)
-    }
-}
-
-/// The values of one column of sweep.csv.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Values {
-    Text(Vec<&'static str>),
-    /// Numbers the CSV writes in their shortest form (`{}`) and in exponent
-    /// form (`{:e}`); either reads back to the same double.
-    Plain(Vec<f64>),
-    Exponent(Vec<f64>),
-}
-
-/// One column of sweep.csv over one curve.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Column {
-    pub name: String,
-    pub values: Values,
-}
-
-/// The columns of sweep.csv for the curve `c` (one row per speed,
-/// ascending), after `direction`: the speed, the mesh frequency, ISO's
-/// resonance ratio, range and K_v, then each figure's mean and the
-/// half-width of its 95 % confidence interval (0 for a deterministic case)
-/// in the unit of [`METRICS`].
-pub fn curve_columns(res: &SweepResult, c: &Curve) -> Vec<Column> {
-    let col = |name: &str, values: Values| Column { name: name.to_string(), values };
-    let of = |f: &dyn Fn(&PointResult) -> f64| c.points.iter().map(f).collect::<Vec<f64>>();
-    let mut out = vec![
-        col("speed_set_rpm", Values::Plain(of(&|p| p.n_rpm))),
-        col("f_mesh_hz", Values::Plain(of(&|p| p.f_mesh))),
-        col("iso_ratio_N", Values::Plain(of(&|p| res.iso.ratio(p.n_rpm)))),
-        col("iso_range", Values::Text(c.points.iter().map(|p| res.iso.range(p.n_rpm).name()).collect())),
-        col("iso_kv", Values::Plain(of(&|p| iso::k_v(&res.iso, &res.deviations, res.iso.ratio(p.n_rpm))))),
-    ];
-    for (k, m) in METRICS.iter().enumerate() {
-        let name = column(k);
-        out.push(col(&name, Values::Exponent(of(&|p| p.est[k].mean * m.scale))));
-        out.push(col(&format!("{name}_ci95"), Values::Exponent(of(&|p| p.est[k].half_width * m.scale))));
-    }
-    out
-}
-
 /// The text of sweep.csv: one row per direction and speed (ascending), the
-/// columns of [`curve_columns`].
-pub fn sweep_csv(res: &SweepResult) -> String {
+/// columns of each curve as `a` holds them ([`curve_columns`]).
+pub fn sweep_csv(res: &SweepResult, a: &SweepAnalysis) -> String {
     let mut s = String::from("direction");
     for col in curve_columns(res, &Curve { leg: Leg::Independent, points: Vec::new() }) {
         let _ = write!(s, ",{}", col.name);
     }
     s.push('\n');
-    for c in &res.curves {
-        let cols = curve_columns(res, c);
+    for (c, ca) in res.curves.iter().zip(&a.curves) {
         for j in 0..c.points.len() {
             s.push_str(c.leg.name());
-            for col in &cols {
+            for col in &ca.columns {
                 let _ = match &col.values {
                     Values::Text(v) => write!(s, ",{}", v[j]),
                     Values::Plain(v) => write!(s, ",{}", v[j]),
@@ -102,12 +50,13 @@ pub const SWEEP_FIGURES: [(&str, &str); 2] = [
 pub fn write_sweep(dir: &Path, res: &SweepResult, command: &str, figures: &dyn FigureWriter) -> Result<String, ReportError> {
     std::fs::create_dir_all(dir).map_err(|source| ReportError::Folder { path: dir.to_path_buf(), source })?;
     let Drawn { svgs, errors, .. } = figures.sweep(dir, res);
-    let md = section(res, command, &svgs, &errors);
+    let a = SweepAnalysis::new(res);
+    let md = section(res, &a, command, &svgs, &errors);
     let write = |name: &str, text: &str| {
         let path = dir.join(name);
         std::fs::write(&path, text).map_err(|source| ReportError::Write { path, source })
     };
-    write("sweep.csv", &sweep_csv(res))?;
+    write("sweep.csv", &sweep_csv(res, &a))?;
     write("sweep.md", &md)?;
     Ok(md)
 }
@@ -125,7 +74,7 @@ fn rpm(n: f64) -> String {
 }
 
 /// The sweep section of the report.
-pub fn section(res: &SweepResult, command: &str, figs: &[String], errors: &[String]) -> String {
+pub fn section(res: &SweepResult, a: &SweepAnalysis, command: &str, figs: &[String], errors: &[String]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "## Speed sweep\n");
     let _ = writeln!(
@@ -137,11 +86,11 @@ pub fn section(res: &SweepResult, command: &str, figs: &[String], errors: &[Stri
     setup(&mut s, res);
     iso_block(&mut s, &res.iso);
     modes(&mut s, &res.free, &res.held, res.params.pinion.z, res.iso.n_e1);
-    peaks(&mut s, res);
-    bands(&mut s, res);
-    superharmonic(&mut s, res);
-    kv(&mut s, res);
-    onset(&mut s, res);
+    peaks(&mut s, res, a);
+    bands(&mut s, res, a);
+    superharmonic(&mut s, a);
+    kv(&mut s, res, a);
+    onset(&mut s, res, a);
     let _ = writeln!(s, "### Figures\n");
     for (name, caption) in SWEEP_FIGURES {
         if figs.iter().any(|f| f == name) {
@@ -258,12 +207,11 @@ fn modes(w: &mut String, free_modes: &Modes, held_modes: &Modes, z_p: u32, n_e1:
     );
 }
 
-fn peak_row(w: &mut String, res: &SweepResult, c: &Curve, k: usize, what: &str, scale: f64) {
-    let p = analysis::peak(c, k, &res.iso);
+fn peak_row(w: &mut String, res: &SweepResult, leg: Leg, p: &Peak, what: &str, scale: f64) {
     let _ = writeln!(
         w,
         "| {} | {what} | {} | {} | {:.3} | {} |",
-        c.leg.name(),
+        leg.name(),
         sig(p.value * scale, 4),
         rpm(p.n_rpm),
         p.ratio,
@@ -271,33 +219,29 @@ fn peak_row(w: &mut String, res: &SweepResult, c: &Curve, k: usize, what: &str, 
     );
 }
 
-fn peaks(w: &mut String, res: &SweepResult) {
+fn peaks(w: &mut String, res: &SweepResult, a: &SweepAnalysis) {
     let _ = writeln!(w, "### Peaks\n");
     let _ = writeln!(w, "| sweep | figure | peak | at | N = n / n_E1 | ISO range |\n|---|---|---:|---:|---:|---|");
-    for c in &res.curves {
-        peak_row(w, res, c, DTE_RMS, "DTE RMS [um]", 1e6);
-        peak_row(w, res, c, KV_PEAK, "dynamic factor, peak", 1.0);
-        peak_row(w, res, c, KV_RMS, "dynamic factor, RMS", 1.0);
+    for c in &a.curves {
+        for ((_, p), (what, scale)) in
+            c.peaks.iter().zip([("DTE RMS [um]", 1e6), ("dynamic factor, peak", 1.0), ("dynamic factor, RMS", 1.0)])
+        {
+            peak_row(w, res, c.leg, p, what, scale);
+        }
     }
     let _ = writeln!(w);
-    for c in &res.curves {
-        let loss: Vec<f64> = c
-            .points
-            .iter()
-            .filter(|p| p.mean(crate::sweep::point::CONTACT_LOSS) + p.mean(crate::sweep::point::BACK_FLANK) > 0.0)
-            .map(|p| p.n_rpm)
-            .collect();
-        match (loss.first(), loss.last()) {
-            (Some(a), Some(b)) => {
+    for c in &a.curves {
+        match (c.loss_rpm.first(), c.loss_rpm.last()) {
+            (Some(lo), Some(hi)) => {
                 let _ = writeln!(
                     w,
                     "- {} sweep: contact lost at {} of {} speeds, between {} and {}; largest share {:.3}.",
                     c.leg.name(),
-                    loss.len(),
-                    c.points.len(),
-                    rpm(*a),
-                    rpm(*b),
-                    analysis::max_contact_loss(c)
+                    c.loss_rpm.len(),
+                    c.points,
+                    rpm(*lo),
+                    rpm(*hi),
+                    c.max_contact_loss
                 );
             }
             _ => {
@@ -337,12 +281,9 @@ fn band_row(w: &mut String, res: &SweepResult, b: &Band) {
     );
 }
 
-fn bands(w: &mut String, res: &SweepResult) {
-    if res.curve(Leg::Up).is_none() || res.curve(Leg::Down).is_none() {
-        return;
-    }
+fn bands(w: &mut String, res: &SweepResult, a: &SweepAnalysis) {
+    let Some(b) = &a.bands else { return };
     let _ = writeln!(w, "### Hysteresis\n");
-    let b = analysis::bands(res);
     if b.is_empty() {
         let _ = writeln!(w, "The up and down sweeps agree at every speed (DTE RMS within {:.0} % or within their confidence intervals): no hysteresis band.\n", 100.0 * BAND_TOL);
         return;
@@ -353,22 +294,22 @@ fn bands(w: &mut String, res: &SweepResult) {
         100.0 * BAND_TOL
     );
     let _ = writeln!(w, "| band | speeds | largest difference | high branch from | contact loss, up | contact loss, down | up sweep's jump | down sweep's jump |\n|---|---:|---:|---|---|---|---|---|");
-    for x in &b {
+    for x in b {
         band_row(w, res, x);
     }
     let _ = writeln!(w);
 }
 
-fn superharmonic(w: &mut String, res: &SweepResult) {
-    let n_mode = 60.0 * res.held.mesh_mode() / res.params.pinion.z as f64;
-    let Some(c) = res.curve(Leg::Up).or(res.curves.first()) else { return };
+fn superharmonic(w: &mut String, a: &SweepAnalysis) {
+    let n_mode = a.n_mode;
+    let Some((leg, found)) = &a.superharmonic else { return };
     let _ = writeln!(w, "### Superharmonic resonance\n");
-    match analysis::superharmonic(c, n_mode) {
+    match found {
         Some(sh) if sh.interior => {
             let _ = writeln!(
                 w,
                 "The 2 f_m line of the {} sweep peaks at {} ({:.3} of the mesh mode's speed {}): {} um, against {} um at {:.2} of it; the DTE RMS there is {} um. The stiffness's second harmonic excites the mesh mode at half its speed.\n",
-                c.leg.name(),
+                leg.name(),
                 rpm(sh.n_rpm),
                 sh.of_mode,
                 rpm(n_mode),
@@ -393,7 +334,7 @@ fn superharmonic(w: &mut String, res: &SweepResult) {
     }
 }
 
-fn kv(w: &mut String, res: &SweepResult) {
+fn kv(w: &mut String, res: &SweepResult, a: &SweepAnalysis) {
     let d = &res.deviations;
     let _ = writeln!(w, "### Dynamic factor against ISO's K_v\n");
     let _ = writeln!(
@@ -408,14 +349,14 @@ fn kv(w: &mut String, res: &SweepResult) {
         w,
         "| sweep | ISO range | speeds (contact lost, left out) | ISO K_v | ours, peak | ours, RMS |\n|---|---|---:|---|---|---|"
     );
-    for c in &res.curves {
-        for r in [Range::Subcritical, Range::MainResonance, Range::Intermediate, Range::Supercritical] {
-            if let Some(k) = analysis::kv_comparison(res, c, r) {
+    for c in &a.curves {
+        for k in &c.kv {
+            {
                 let _ = writeln!(
                     w,
                     "| {} | {} | {} ({}) | {:.3} .. {:.3} | {:.3} .. {:.3} | {:.3} .. {:.3} |",
                     c.leg.name(),
-                    r.name(),
+                    k.range.name(),
                     k.points,
                     k.lost,
                     k.iso_first,
@@ -431,10 +372,9 @@ fn kv(w: &mut String, res: &SweepResult) {
     let _ = writeln!(w);
 }
 
-fn onset(w: &mut String, res: &SweepResult) {
-    let Ok(model) = Model::new(&res.params) else { return };
-    let o: OnsetEstimate = analysis::onset_estimate(&model, res.spec.t_in);
-    let n_mode = 60.0 * res.held.mesh_mode() / res.params.pinion.z as f64;
+fn onset(w: &mut String, res: &SweepResult, a: &SweepAnalysis) {
+    let Some(o) = &a.onset else { return };
+    let n_mode = a.n_mode;
     let at = |n: Option<f64>| match n {
         Some(n) => format!("N = {:.3} of the mesh mode, {} (n / n_E1 = {:.3})", n, rpm(n * n_mode), n * n_mode / res.iso.n_e1),
         None => "not below the mesh mode".to_string(),

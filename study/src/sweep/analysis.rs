@@ -1,14 +1,135 @@
 //! What a sweep shows, as data: peaks, hysteresis bands and their jumps,
 //! the superharmonic resonance, ISO 6336-1's K_v beside ours, and a
 //! first-harmonic estimate of the speed at which the mesh starts to lose
-//! contact. The report and the tests read these.
+//! contact, and the columns of sweep.csv. [`SweepAnalysis::new`] computes
+//! them once per sweep; the report (markdown and CSV) and the Python
+//! package's results read it.
 
-use super::point::{BACK_FLANK, CONTACT_LOSS, DTE_RMS, KV_PEAK, KV_RMS, LINE_2};
+use super::point::{BACK_FLANK, CONTACT_LOSS, DTE_RMS, KV_PEAK, KV_RMS, LINE_2, METRICS};
 use super::{Curve, Leg, PointResult, SweepResult};
 use crate::iso::{self, IsoResonance, Range};
 use gearpair::core::stiffness::mesh_stiffness_at;
 use gearpair::core::Model;
 use std::f64::consts::PI;
+
+/// The CSV column of a figure: its name and unit ("dte_rms_um", "kv_peak").
+pub fn column(k: usize) -> String {
+    let m = &METRICS[k];
+    let unit = m.unit.replace("/s^2", "_s2").replace(' ', "");
+    if unit.is_empty() {
+        m.name.to_string()
+    } else {
+        format!("{}_{unit}", m.name)
+    }
+}
+
+/// The values of one column of sweep.csv.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Values {
+    Text(Vec<&'static str>),
+    /// Numbers the CSV writes in their shortest form (`{}`) and in exponent
+    /// form (`{:e}`); either reads back to the same double.
+    Plain(Vec<f64>),
+    Exponent(Vec<f64>),
+}
+
+/// One column of sweep.csv over one curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Column {
+    pub name: String,
+    pub values: Values,
+}
+
+/// The columns of sweep.csv for the curve `c` (one row per speed,
+/// ascending), after `direction`: the speed, the mesh frequency, ISO's
+/// resonance ratio, range and K_v, then each figure's mean and the
+/// half-width of its 95 % confidence interval (0 for a deterministic case)
+/// in the unit of [`METRICS`].
+pub fn curve_columns(res: &SweepResult, c: &Curve) -> Vec<Column> {
+    let col = |name: &str, values: Values| Column { name: name.to_string(), values };
+    let of = |f: &dyn Fn(&PointResult) -> f64| c.points.iter().map(f).collect::<Vec<f64>>();
+    let mut out = vec![
+        col("speed_set_rpm", Values::Plain(of(&|p| p.n_rpm))),
+        col("f_mesh_hz", Values::Plain(of(&|p| p.f_mesh))),
+        col("iso_ratio_N", Values::Plain(of(&|p| res.iso.ratio(p.n_rpm)))),
+        col("iso_range", Values::Text(c.points.iter().map(|p| res.iso.range(p.n_rpm).name()).collect())),
+        col("iso_kv", Values::Plain(of(&|p| iso::k_v(&res.iso, &res.deviations, res.iso.ratio(p.n_rpm))))),
+    ];
+    for (k, m) in METRICS.iter().enumerate() {
+        let name = column(k);
+        out.push(col(&name, Values::Exponent(of(&|p| p.est[k].mean * m.scale))));
+        out.push(col(&format!("{name}_ci95"), Values::Exponent(of(&|p| p.est[k].half_width * m.scale))));
+    }
+    out
+}
+
+/// The figures whose peaks the report lists, in its order: DTE RMS, the
+/// peak and the RMS dynamic factor.
+pub const PEAKS: [usize; 3] = [DTE_RMS, KV_PEAK, KV_RMS];
+
+/// What one curve shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveAnalysis {
+    pub leg: Leg,
+    /// Its number of speeds.
+    pub points: usize,
+    /// The peak of each figure of [`PEAKS`], with the figure's index.
+    pub peaks: Vec<(usize, Peak)>,
+    /// The speeds where drive-flank contact is lost (lost or on the back flank) [rpm], ascending.
+    pub loss_rpm: Vec<f64>,
+    /// The largest share of samples without drive-flank contact ([`max_contact_loss`]).
+    pub max_contact_loss: f64,
+    /// ISO's K_v beside ours in each of ISO's ranges with contact kept.
+    pub kv: Vec<KvComparison>,
+    /// sweep.csv's columns of the curve ([`curve_columns`]).
+    pub columns: Vec<Column>,
+}
+
+/// Everything the sweep shows beyond its curves, computed once.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepAnalysis {
+    /// One per curve, in the result's order.
+    pub curves: Vec<CurveAnalysis>,
+    /// The hysteresis bands; None unless both directions ran.
+    pub bands: Option<Vec<Band>>,
+    /// The pinion speed at which the mesh frequency is the held pair's mesh mode [rpm].
+    pub n_mode: f64,
+    /// The superharmonic resonance of the up curve (else the first), with
+    /// that curve's leg; None without a curve.
+    pub superharmonic: Option<(Leg, Option<Superharmonic>)>,
+    /// The linear estimate of the loss of contact; None when the model cannot be built.
+    pub onset: Option<OnsetEstimate>,
+}
+
+impl CurveAnalysis {
+    fn new(res: &SweepResult, c: &Curve) -> CurveAnalysis {
+        let ranges = [Range::Subcritical, Range::MainResonance, Range::Intermediate, Range::Supercritical];
+        CurveAnalysis {
+            leg: c.leg,
+            points: c.points.len(),
+            peaks: PEAKS.iter().map(|&k| (k, peak(c, k, &res.iso))).collect(),
+            loss_rpm: c.points.iter().filter(|p| p.mean(CONTACT_LOSS) + p.mean(BACK_FLANK) > 0.0).map(|p| p.n_rpm).collect(),
+            max_contact_loss: max_contact_loss(c),
+            kv: ranges.iter().filter_map(|&r| kv_comparison(res, c, r)).collect(),
+            columns: curve_columns(res, c),
+        }
+    }
+}
+
+impl SweepAnalysis {
+    /// The analysis of `res`.
+    pub fn new(res: &SweepResult) -> SweepAnalysis {
+        let n_mode = 60.0 * res.held.mesh_mode() / res.params.pinion.z as f64;
+        let both = res.curve(Leg::Up).is_some() && res.curve(Leg::Down).is_some();
+        SweepAnalysis {
+            curves: res.curves.iter().map(|c| CurveAnalysis::new(res, c)).collect(),
+            bands: both.then(|| bands(res)),
+            n_mode,
+            superharmonic: res.curve(Leg::Up).or(res.curves.first()).map(|c| (c.leg, superharmonic(c, n_mode))),
+            onset: Model::new(&res.params).ok().map(|m| onset_estimate(&m, res.spec.t_in)),
+        }
+    }
+}
 
 /// Up and down sweeps separate at a speed where their DTE RMS differ by more
 /// than this fraction of the larger and by more than their confidence
