@@ -8,10 +8,10 @@ use gearpair_study::run::RunStats;
 use gearpair_study::sweep::wire as sweep_wire;
 use gearpair_study::sweep::{
     run_sweep, run_sweep_on, sweep_base_params, Direction, LocalSweep, SweepError, SweepPlan, SweepResult, SweepRunner, SweepSpec,
-    SweepTask, TaskResult, SWEEP_DEFAULTS,
+    SweepTask, TaskResult,
 };
 use gearpair_study::wire::{outcome_from_bytes, run_task_bytes, Task};
-use gearpair_study::{config, run_study, run_study_on, Batch, Case, Runner, StudyConfig, StudyError, StudyResult};
+use gearpair_study::{config, run_study, run_study_on, Batch, Case, Naming, Runner, StudyConfig, StudyError, StudyResult, StudySettings};
 use std::sync::Mutex;
 
 /// Runs each realisation from its task bytes, last seed first, and keeps
@@ -85,6 +85,34 @@ fn realisations_run_through_bytes_give_bitwise_the_local_study() {
     assert_eq!(batches, expected);
 }
 
+/// The setting `batch` sets how many realisations each batch after the
+/// fewest adds; 0 is refused, named as the front end names it.
+#[test]
+fn the_batch_setting_sizes_the_batches_after_the_fewest() {
+    let settings = StudySettings {
+        cases: vec![Case::A],
+        realisations: 6,
+        min_realisations: 2,
+        tol: 1e-9,
+        duration: 0.1,
+        nperseg: 1024,
+        ..StudySettings::default()
+    };
+    for (batch, expected) in [(1, vec![vec![1, 2], vec![3], vec![4], vec![5], vec![6]]), (3, vec![vec![1, 2], vec![3, 4, 5], vec![6]])] {
+        let mut cfg =
+            StudySettings { batch, step_study: false, calibration: false, ablation: false, te_sigma_scan: vec![], ..settings.clone() }
+                .config(config::study_base_params(), Naming::Flag)
+                .unwrap();
+        cfg.progress = false;
+        let runner = ViaBytes { batches: Mutex::new(Vec::new()) };
+        run_study_on(cfg, &runner).unwrap();
+        assert_eq!(runner.batches.into_inner().unwrap(), expected, "batch {batch}");
+    }
+    let zero = StudySettings { batch: 0, ..settings };
+    assert_eq!(zero.config(config::study_base_params(), Naming::Flag).unwrap_err().to_string(), "--batch 0: at least 1");
+    assert_eq!(zero.config(config::study_base_params(), Naming::Keyword).unwrap_err().to_string(), "batch 0: at least 1");
+}
+
 /// A runner that loses a result is caught, not aggregated.
 #[test]
 fn a_runner_returning_too_few_results_is_an_error() {
@@ -116,7 +144,16 @@ impl SweepRunner for SweepViaBytes {
 }
 
 fn sweep_spec(direction: Direction) -> SweepSpec {
-    SweepSpec { from_rpm: 1000.0, to_rpm: 3000.0, points: 3, cycles: 10, realisations: 2, direction, progress: false, ..SWEEP_DEFAULTS }
+    SweepSpec {
+        from_rpm: 1000.0,
+        to_rpm: 3000.0,
+        points: 3,
+        cycles: 10,
+        realisations: 2,
+        direction,
+        progress: false,
+        ..SweepSpec::default()
+    }
 }
 
 /// The sweep's figures as text ({:?} of f64 reads back to the same bits).
