@@ -1,4 +1,4 @@
-"""The baseline of issue 6: GearPair's equations in Python with NumPy,
+"""The Python baseline of the benchmarks: GearPair's equations in Python with NumPy,
 integrated by scipy.integrate.solve_ivp (RK45, rtol 1e-6) and by a plain
 NumPy fixed-step RK4 loop at the core's step h.
 

@@ -3,7 +3,7 @@
  * backlash, smoothed Coulomb friction, table-interpolated single-pair
  * stiffness, TE harmonic E sin(z_p theta_p + phi) by libm, three random
  * processes linear between Gaussian samples, classical RK4 at fixed h.
- * The comparison point of issue 6: written the way one would write it in C,
+ * The benchmarks' comparison point: written the way one would write it in C,
  * compiled with gcc -O2 at bench time (bench/run.sh).
  *
  * Constants, the stiffness table and the Gaussian samples come from

@@ -1,5 +1,5 @@
-/* Cost of fmi2DoStep through the FMI 2.0 C API (issue 6) and of fmi3DoStep
- * through the FMI 3.0 one (issue 14). dlopens the GearPair shared library,
+/* Cost of fmi2DoStep through the FMI 2.0 C API and of fmi3DoStep
+ * through the FMI 3.0 one. dlopens the GearPair shared library,
  * instantiates it at its start values (the paper's operating point: T_in
  * 2340.7 N m, T_load balanced, every random source on) and times DoStep at
  * the communication steps given on the command line.

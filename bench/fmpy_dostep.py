@@ -1,4 +1,4 @@
-"""Cost of doStep through fmpy (issue 6): GearPair.fmu at its start values
+"""Cost of doStep through fmpy: GearPair.fmu at its start values
 (the paper's operating point), fmpy's FMU2Slave, a Python loop of doStep at
 each communication step, with and without reading the six accelerations
 after each step. Run by bench/run.sh with the fmpy_tests venv.

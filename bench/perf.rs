@@ -1,4 +1,4 @@
-//! GearPair performance benchmarks of the physics core (issue 6). Run by
+//! GearPair performance benchmarks of the physics core. Run by
 //! `bash bench/run.sh`, which also runs the C loop, the FMU and the Python
 //! baselines and prints every ratio; this binary is `cargo bench --bench perf`
 //! (harness = false) and takes a sub-command:

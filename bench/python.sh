@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Python package's benchmarks (issue 13) in one command, each figure
+# The Python package's benchmarks in one command, each figure
 # beside a baseline run in the same command (the machine is shared and
 # noisy: read the ratios):
 #

@@ -1,5 +1,6 @@
 """Prints the table of bench/run.sh from its `key value` lines
-(target/bench/results.txt), with every ratio and the targets of issue 6."""
+(target/bench/results.txt), with every ratio and the performance targets
+(docs/performance.md)."""
 import sys
 
 

@@ -3,7 +3,7 @@
 # the work tree, side by side in one command (callgrind counts instructions,
 # so the shared machine's noise does not enter; the ratio is the figure).
 #
-#   bash bench/revisions.sh REV        # e.g. 4946f5a, the last commit before issue 22's libm
+#   bash bench/revisions.sh REV        # e.g. 4946f5a, the last commit before the libm crate
 #
 # Builds the library (profiling profile: the release code with symbols) of
 # REV in a git worktree under target/bench/rev-REV and of the work tree,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every GearPair benchmark of issue 6 in one command, with its baselines run
+# Every GearPair benchmark in one command, with its baselines run
 # in the same command (the machine is shared and noisy: read the ratios).
 #
 #   bash bench/run.sh          # full run (about 2-3 minutes)

@@ -1,4 +1,4 @@
-"""10. The FMU under careless hosts, through fmpy (issue 10): a start time far
+"""The FMU under careless hosts, through fmpy: a start time far
 from 0 gives the same run; a huge step is refused at once; a host that sums
 its communication points gets the outputs of exact ones; FMU states the host
 never freed go with the instance."""

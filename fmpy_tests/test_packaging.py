@@ -26,7 +26,7 @@ from pathlib import Path
 import fmpy
 import pytest
 
-# GearPair.fmu with its two platforms (issue 22: at most 1.5 MB); the FMI
+# GearPair.fmu with its two platforms (at most 1.5 MB); the FMI
 # 3.0 one with its three; each library.
 FMU_MAX_BYTES = {"gearpair_fmu": 1_500_000, "gearpair_fmu3": 2_000_000}
 LIB_MAX_BYTES = 2 * 1024 * 1024

@@ -136,7 +136,7 @@ def test_largest_displacement_peak_at_mesh_frequency(long_run, signal):
     transmission error is at f_mesh = z_p n_p / 60 (1100 Hz at 2000 rpm), the
     next at 2 f_mesh.
 
-    Issue 4 asked this of the pinion's y *acceleration*. With this model that
+    The task asked this of the pinion's y *acceleration*. With this model that
     does not hold: the acceleration weights the displacement lines by
     (2 pi f)^2, and the mesh-dominated mode at 3722 Hz (`gearpair info`)
     amplifies 3 f_mesh and 4 f_mesh, so the acceleration's largest line is

@@ -1,5 +1,5 @@
 //! Random fmi3 call sequences against an oracle of the FMI 3.0
-//! Co-Simulation state machine (issue 14), as tests/fmi_fuzz.rs does for
+//! Co-Simulation state machine, as tests/fmi_fuzz.rs does for
 //! FMI 2.0. Each sequence runs in a child process (fork), so a crash or a
 //! hang is seen as such; arguments take bad values (NULL pointers, unknown
 //! or mistyped value references, NaN and huge numbers, steps out of

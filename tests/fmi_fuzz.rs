@@ -1,5 +1,5 @@
 //! Random fmi2 call sequences against an oracle of the FMI 2.0
-//! Co-Simulation state machine (issue 10). Each sequence runs in a child
+//! Co-Simulation state machine. Each sequence runs in a child
 //! process (fork), so a crash or a hang is seen as such; every argument
 //! takes bad values too (NULL pointers, unknown or mistyped value
 //! references, NaN and huge numbers, steps out of sequence, foreign or freed

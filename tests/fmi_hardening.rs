@@ -1,4 +1,4 @@
-//! The FMU's contract under careless hosts (issue 10), through the C API:
+//! The FMU's contract under careless hosts, through the C API:
 //! bounded work per fmi2DoStep, time kept relative to the start, a
 //! communication-point tolerance tied to solver.h, points snapped to the
 //! grid, the instance name passed back byte for byte, validated FMU states,
@@ -293,7 +293,7 @@ fn deserialized_states_are_checked_and_leave_the_instance_untouched() {
         ),
         ("outside the physical range", Box::new(move |b| put_f64(b, l.y, 1e300))),
         ("outside the physical range", Box::new(move |b| put_f64(b, l.y + 8 * 14, 1e300))),
-        // A velocity and the input-shaft angle (issue 17), in the grid state and the current one.
+        // A velocity and the input-shaft angle, in the grid state and the current one.
         ("pinion.vx = 1e300 m/s is outside the physical range |pinion.vx| < 10000 m/s", Box::new(move |b| put_f64(b, l.y + 8 * 6, 1e300))),
         ("gear.vy = -1e300 m/s is outside the physical range", Box::new(move |b| put_f64(b, l.y + 8 * (14 + 10), -1e300))),
         (

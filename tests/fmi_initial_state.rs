@@ -1,4 +1,4 @@
-//! The initial state and the FMU states handed out (issue 17), in both
+//! The initial state and the FMU states handed out, in both
 //! interfaces: fmi2ExitInitializationMode and fmi3ExitInitializationMode
 //! refuse an initial state outside the physical range of the divergence
 //! check, naming the value and the range; every FMU state the FMU hands out

@@ -1,4 +1,4 @@
-//! The FMU's time follows the host's clock (issue 17), in both interfaces:
+//! The FMU's time follows the host's clock, in both interfaces:
 //! a step ends at the host's end t_c + H, or at the grid point within tol
 //! (solver.h / 100) of it when that point is after the FMU's time; steps
 //! shorter than tol are partial steps; a step whose end is the FMU's time
@@ -108,9 +108,9 @@ fn the_closing_step_onto_the_fmus_time_is_of_no_length() {
     closing_step_is_of_no_length(&fmu3_with_callback("close3cb"));
 }
 
-/// Constant steps of `size` on the host's clock (i + 1) size, as the
-/// issue's host counts: 10,000 steps, each OK and ending within tol of the
-/// host's point.
+/// Constant steps of `size` on the host's clock (i + 1) size, as a host
+/// that counts its steps computes them: 10,000 steps, each OK and ending
+/// within tol of the host's point.
 fn constant_steps<F: Clocked>(fmu: &F, size: f64) {
     fmu.init();
     for i in 0..10_000 {

@@ -1,6 +1,6 @@
 //! Golden values: the outputs of the FMU's default experiment through the C
 //! API, for several seeds and variants, bitwise as recorded before the
-//! redesign of issue 9 (tests/golden/fmu_outputs.txt). A refactoring that
+//! workspace redesign (tests/golden/fmu_outputs.txt, tests/golden/README.md). A refactoring that
 //! claims to keep every result must keep these.
 //!
 //! Regenerate (only for an intended change of results) with

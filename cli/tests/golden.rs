@@ -1,5 +1,5 @@
 //! Golden values: a short study's results.json and psd.csv, bitwise as
-//! recorded before the redesign of issue 9 (tests/golden/). Every value the
+//! recorded before the workspace redesign (tests/golden/README.md). Every value the
 //! recorded JSON holds must be in today's, equal to the bit; new keys may
 //! be added. Wall times, the version and the command line are left aside.
 

@@ -1,4 +1,4 @@
-/* A portable FMI test host for GearPair's library (issue 22): the same
+/* A portable FMI test host for GearPair's library: the same
  * source is built for linux64 (gcc), win64 (x86_64-w64-mingw32-gcc, run
  * under wine) and aarch64-linux (aarch64-linux-gnu-gcc, run under
  * qemu-aarch64), and tests/cross/run.sh compares what each prints with

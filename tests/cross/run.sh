@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The FMUs' binaries on every platform they carry, bitwise against linux64
-# (issue 22; run by tests/run_all.sh):
+# (run by tests/run_all.sh):
 #
 #   bash tests/cross/run.sh GearPair.fmu GearPair-fmi3.fmu
 #

@@ -1,5 +1,5 @@
 /* FMU life cycles that leave FMU states to fmi2FreeInstance and
- * fmi3FreeInstance, for valgrind's leak check (issues 10 and 14; run by
+ * fmi3FreeInstance, for valgrind's leak check (run by
  * tests/run_all.sh):
  *
  *   gcc -O1 -g -o lifecycle tests/valgrind/lifecycle.c -ldl
@@ -14,7 +14,7 @@
  * requests an early return. Exits 1 when a call answers otherwise than
  * expected.
  *
- * With TOKEN and "reload" (issue 17) each of the CYCLES cycles loads the
+ * With TOKEN and "reload" each of the CYCLES cycles loads the
  * library, makes both life cycles and unloads it, for valgrind to find no
  * block lost (the library keeps no heap memory once the last instance is
  * freed). With "reload-rss" instead, run natively (under valgrind the RSS
@@ -178,7 +178,7 @@ static int load_cycle(const char *lib, const char *guid, const char *token) {
     return 0;
 }
 
-/* CYCLES loads and unloads of the library (issue 17): the RSS after them
+/* CYCLES loads and unloads of the library: the RSS after them
  * stays within MAX_GROWTH_KB of the RSS after the first WARM_UP. */
 #define WARM_UP 10
 #define MAX_GROWTH_KB 100

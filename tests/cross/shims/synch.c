@@ -12,7 +12,7 @@
  * Measured with Debian's wine 8.0~repack-4 (WINEDEBUG=+loaddll): that wine
  * resolves the API set through its own API-set schema and never loads this
  * file; the host runs without it. It is kept for wines without the schema
- * entry (issue 22 found the import unresolved), where it is needed, and it
+ * entry (on such a wine the import was found unresolved), where it is needed, and it
  * is harmless where it is not: it forwards to the same functions.
  *
  * Built by tests/cross/run.sh:
