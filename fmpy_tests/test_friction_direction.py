@@ -1,4 +1,4 @@
-"""friction.direction (issue 12): the FMU through fmpy and the command line's
+"""friction.direction: the FMU through fmpy and the command line's
 `gearpair simulate` give the same trajectory bit for bit, in every friction
 direction, and the directions give different trajectories."""
 from __future__ import annotations
@@ -51,7 +51,7 @@ def test_fmu_and_cli_agree_bitwise(gearpair_fmu, tmp_path, start, direction):
 def test_directions_differ_where_friction_acts(gearpair_fmu):
     runs = {d: fmu_run(gearpair_fmu, d) for d in (1, 2, 3)}
     # Friction across the line of action drives x; along it (2), it adds to the
-    # normal force's y; the seed's printed (sin, -cos) (3) opposes it in y.
+    # normal force's y; the paper's printed (sin, -cos) (3) opposes it in y.
     for a, b in [(1, 2), (1, 3), (2, 3)]:
         assert not np.array_equal(runs[a]["pinion.ay"], runs[b]["pinion.ay"]), (a, b)
     # The friction magnitude law is the same: mu N lambda(v_s) with the same mu.

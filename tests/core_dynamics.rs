@@ -388,7 +388,7 @@ fn friction_along_the_line_of_action_has_the_hand_force_torques_and_power() {
 }
 
 #[test]
-fn friction_as_printed_in_the_seed_has_the_hand_force_torques_and_power() {
+fn friction_as_printed_in_the_paper_has_the_hand_force_torques_and_power() {
     check_friction_direction(FrictionDirection::AsPrinted, |sa, ca| [sa, -ca]);
 }
 

@@ -7,8 +7,8 @@
 //! model.md itself). The library is the release cdylib of the root package
 //! `gearpair`, which exports both the fmi2* and the fmi3* functions; the
 //! platforms and their cross builds are in [`platform`]. Also the generated
-//! copies checked in to the repository (modelDescription/, the README's
-//! variable list, the value-reference list).
+//! copies checked in to the repository (modelDescription/, the variable
+//! list of docs/variables.md, the value-reference list).
 //!
 //! Used by the `package-fmu` program (src/main.rs) and the `gearpair`
 //! command line. The zip crate lives here, not in the FMU's library.
@@ -41,8 +41,8 @@ pub enum PackageError {
     Zip { name: String, source: zip::result::ZipError },
     #[error("modelDescription.xml: {0}")]
     Xml(#[from] XmlError),
-    #[error("README.md: {0}")]
-    Readme(&'static str),
+    #[error("{VARIABLES_DOC_PATH}: {0}")]
+    VariablesDoc(&'static str),
     #[error("value_references.txt: '{name}' was published with value reference {published}, the registry gives {now}: a published value reference never changes")]
     ValueReferenceChanged { name: String, published: u32, now: u32 },
     #[error("value_references.txt: line {line:?} is not 'name value-reference'")]
@@ -351,27 +351,30 @@ pub fn write_model_description(root: &Path) -> Result<Vec<PathBuf>, PackageError
     Ok(written)
 }
 
-/// Markers of the generated variable list in README.md.
-pub const README_BEGIN: &str =
-    "<!-- variables:begin (generated from the variable table: cargo run -p gearpair-build --bin package-fmu -- --write-readme) -->";
-pub const README_END: &str = "<!-- variables:end -->";
+/// Where the generated variable list lives, relative to the workspace root.
+pub const VARIABLES_DOC_PATH: &str = "docs/variables.md";
 
-/// `readme` with the text between the variable-list markers replaced by
+/// Markers of the generated variable list in [`VARIABLES_DOC_PATH`].
+pub const VARIABLES_BEGIN: &str =
+    "<!-- variables:begin (generated from the variable table: cargo run -p gearpair-build --bin package-fmu -- --write-variables) -->";
+pub const VARIABLES_END: &str = "<!-- variables:end -->";
+
+/// `doc` with the text between the variable-list markers replaced by
 /// [`markdown_table`].
-pub fn readme_with_variables(readme: &str) -> Result<String, PackageError> {
-    let begin = readme.find("<!-- variables:begin").ok_or(PackageError::Readme("no variable-list begin marker"))?;
-    let e = readme.find(README_END).ok_or(PackageError::Readme("no variable-list end marker"))?;
+pub fn with_variables(doc: &str) -> Result<String, PackageError> {
+    let begin = doc.find("<!-- variables:begin").ok_or(PackageError::VariablesDoc("no variable-list begin marker"))?;
+    let e = doc.find(VARIABLES_END).ok_or(PackageError::VariablesDoc("no variable-list end marker"))?;
     if e < begin {
-        return Err(PackageError::Readme("the variable-list markers are out of order"));
+        return Err(PackageError::VariablesDoc("the variable-list markers are out of order"));
     }
-    Ok(format!("{}{}\n\n{}\n{}", &readme[..begin], README_BEGIN, markdown_table(), &readme[e..]))
+    Ok(format!("{}{}\n\n{}\n{}", &doc[..begin], VARIABLES_BEGIN, markdown_table(), &doc[e..]))
 }
 
-/// Regenerates the variable list in `root`/README.md.
-pub fn write_readme(root: &Path) -> Result<PathBuf, PackageError> {
-    let p = root.join("README.md");
+/// Regenerates the variable list in `root`/[`VARIABLES_DOC_PATH`].
+pub fn write_variables(root: &Path) -> Result<PathBuf, PackageError> {
+    let p = root.join(VARIABLES_DOC_PATH);
     let text = fs::read_to_string(&p).map_err(io(&p))?;
-    fs::write(&p, readme_with_variables(&text)?).map_err(io(&p))?;
+    fs::write(&p, with_variables(&text)?).map_err(io(&p))?;
     Ok(p)
 }
 

@@ -13,18 +13,18 @@
 //! cargo run -p gearpair-build --bin package-fmu -- --no-build          # use the libraries in target/ as they are
 //! cargo run -p gearpair-build --bin package-fmu -- --library L.so      # package another build of the library
 //! cargo run -p gearpair-build --bin package-fmu -- --write-model-description   # refresh modelDescription/modelDescription.xml and modelDescription-fmi3.xml
-//! cargo run -p gearpair-build --bin package-fmu -- --write-readme      # refresh the variable list in README.md
+//! cargo run -p gearpair-build --bin package-fmu -- --write-variables   # refresh the variable list in docs/variables.md
 //! cargo run -p gearpair-build --bin package-fmu -- --write-value-references   # record new variables' value references
 //! ```
 
 use gearpair_build::{
-    crate_root, package_fmu, write_model_description, write_readme, write_value_references, Cross, Options, PackageError,
+    crate_root, package_fmu, write_model_description, write_value_references, write_variables, Cross, Options, PackageError,
 };
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str =
-    "usage: package-fmu [--out PATH] [--out3 PATH] [--all-platforms | --native-only] [--no-build | --library LIB.so] | --write-model-description | --write-readme | --write-value-references";
+    "usage: package-fmu [--out PATH] [--out3 PATH] [--all-platforms | --native-only] [--no-build | --library LIB.so] | --write-model-description | --write-variables | --write-value-references";
 
 fn main() -> ExitCode {
     let mut opts = Options::new(&crate_root().join("GearPair.fmu"));
@@ -56,7 +56,7 @@ fn main() -> ExitCode {
                 }
             },
             "--write-model-description" => return report(write_model_description(&opts.root)),
-            "--write-readme" => return report(write_readme(&opts.root).map(|p| vec![p])),
+            "--write-variables" => return report(write_variables(&opts.root).map(|p| vec![p])),
             "--write-value-references" => return report(write_value_references(&opts.root).map(|p| vec![p])),
             "-h" | "--help" => {
                 println!("{USAGE}");

@@ -1,11 +1,12 @@
 //! What the `gearpair` command line adds to the study library: the figures
 //! as SVG ([`figures`], [`figures_sweep`], with plotters) and the progress
 //! bars on the terminal ([`bars`], with indicatif), and clap's arguments of
-//! the settings tables ([`args`]). The study library, which the Python
+//! the settings tables ([`args`]), and the command line's arguments ([`cli`]). The study library, which the Python
 //! package links too, carries none of them.
 
 pub mod args;
 pub mod bars;
+pub mod cli;
 pub mod figures;
 pub mod figures_sweep;
 

@@ -3,167 +3,25 @@
 //! default speed sweep of the paper's pair into the same folder (a `Speed
 //! sweep` section of report.md).
 
-use clap::{Args, Parser, Subcommand};
-use gearpair::core::registry::{self, Access, Causality, Kind, Var};
-use gearpair::core::{Model, ParamError, ParamSet, SimError, T_IN_RATED};
+use clap::Parser;
+use gearpair::core::registry::{self, Access, Kind, Var};
+use gearpair::core::{Model, ParamError, ParamSet, SimError};
 use gearpair_build::PackageError;
-use gearpair_cli::args::TableArgs;
+use gearpair_cli::cli::{outputs, outputs_help, Cli, Command, InfoArgs, ParamArgs, SimulateArgs, StepArgs, StudyArgs, SweepArgs};
 use gearpair_cli::Plotters;
-use gearpair_study::paramfile::{load_params, parameter_list, InputError};
+use gearpair_study::paramfile::{load_params, InputError};
 use gearpair_study::registry::{T_LOAD, WINDOW};
 use gearpair_study::report::sweep::{append_to_report, linear_summary, write_sweep};
 use gearpair_study::report::{write_report, ReportError};
 use gearpair_study::run::{channel, study_inputs};
 use gearpair_study::settings::{finite, run_length, seconds, Naming::Flag};
 use gearpair_study::step::{step_study, StepSpec, DEFAULT_STEPS, REF_FACTOR};
-use gearpair_study::sweep::{run_sweep, sweep_base_params, SweepError, SweepSettings, SweepSpec};
-use gearpair_study::{config, run_study, SettingsError, StudyConfig, StudyError, StudyKey, StudyResult, StudySettings};
+use gearpair_study::sweep::{run_sweep, sweep_base_params, SweepError, SweepSpec};
+use gearpair_study::{config, run_study, SettingsError, StudyConfig, StudyError, StudyKey, StudyResult};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
-
-#[derive(Parser, Debug)]
-#[command(
-    name = "gearpair",
-    version,
-    about = "Stochastic spur-gear-pair dynamics: FMU, single runs and the paper's study",
-    long_about = "Stochastic spur-gear-pair dynamics (6-DOF bending-torsional model, random transmission error and random friction).\n\nWith no subcommand: builds GearPair.fmu, then runs the paper's study (cases A-D) and a default speed sweep (500-9000 rpm, both directions) with the built-in defaults into ./report."
-)]
-struct Cli {
-    #[command(subcommand)]
-    command: Option<Command>,
-}
-
-#[derive(Subcommand, Debug)]
-enum Command {
-    /// Build the Co-Simulation FMUs: GearPair.fmu (FMI 2.0) and GearPair-fmi3.fmu (FMI 3.0) next to it
-    Fmu(FmuArgs),
-    /// One run to CSV (one row per output interval), with the FMU's output names
-    Simulate(SimulateArgs),
-    /// The paper's study: cases A-D over realisations, tables, spectra, figures, report.md
-    Study(StudyArgs),
-    /// Step-size study of the RK4 integrator: DTE error against h/8 and the largest stable step
-    StepStudy(StepArgs),
-    /// Geometry, mesh stiffness (against ISO 6336), damping, natural frequencies and the balanced load of a parameter set
-    Info(InfoArgs),
-    /// Stepped speed sweep: DTE, dynamic factor, accelerations, contact loss and mesh lines per speed, up and down, against ISO 6336-1's resonance speed
-    Sweep(SweepArgs),
-}
-
-/// Model parameters: a TOML file and NAME=VALUE overrides.
-#[derive(Args, Debug, Clone)]
-struct ParamArgs {
-    /// TOML parameter file with the structured names (nested tables such as [pinion] z = 33, or dotted keys), SI units
-    #[arg(long, value_name = "FILE.toml")]
-    params: Option<PathBuf>,
-    /// Set one parameter, e.g. --set pinion.z=31 --set te.random=false (repeatable; after --params)
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    set: Vec<String>,
-}
-
-#[derive(Args, Debug)]
-struct InfoArgs {
-    /// Drive torque on the pinion [N m]
-    #[arg(long, default_value_t = T_IN_RATED)]
-    t_in: f64,
-    /// Also evaluate the seed's eq. (1) as printed: delta under rigid rotation, the random walk, the static force, no damping, the 0.15 ms step (docs/model.md, section 10)
-    #[arg(long)]
-    seed_equations: bool,
-    #[command(flatten)]
-    params: ParamArgs,
-}
-
-#[derive(Args, Debug)]
-struct FmuArgs {
-    /// Where to write the FMI 2.0 FMU (the FMI 3.0 one goes next to it, NAME-fmi3.fmu)
-    #[arg(long, short, default_value = "GearPair.fmu")]
-    out: PathBuf,
-}
-
-#[derive(Args, Debug)]
-#[command(after_help = outputs_help())]
-struct SimulateArgs {
-    /// Simulated time [s]
-    #[arg(long, default_value_t = 0.1)]
-    duration: f64,
-    /// Output interval [s]
-    #[arg(long, default_value_t = StudySettings::default().interval)]
-    interval: f64,
-    /// Comma-separated outputs, by the FMU's names (default: all; see below)
-    #[arg(long, value_delimiter = ',')]
-    outputs: Vec<String>,
-    /// Seed of the random sources (overrides the parameter `seed`)
-    #[arg(long)]
-    seed: Option<u32>,
-    /// Drive torque on the pinion [N m]
-    #[arg(long, default_value_t = T_IN_RATED)]
-    t_in: f64,
-    /// Load torque on the gear [N m] (default: the torque that balances T_in less the friction loss)
-    #[arg(long)]
-    t_load: Option<f64>,
-    /// CSV file to write (default: standard output)
-    #[arg(long, short)]
-    out: Option<PathBuf>,
-    #[command(flatten)]
-    params: ParamArgs,
-}
-
-#[derive(Args, Debug, Clone)]
-#[command(after_long_help = parameter_list())]
-struct StudyArgs {
-    /// The settings of the study's table (gearpair_study::config::StudySettings).
-    #[command(flatten)]
-    settings: TableArgs<StudySettings>,
-    /// Output folder
-    #[arg(long, default_value = config::OUT)]
-    out: PathBuf,
-    /// Worker threads (default: all cores)
-    #[arg(long)]
-    threads: Option<usize>,
-    #[command(flatten)]
-    params: ParamArgs,
-}
-
-#[derive(Args, Debug, Clone)]
-#[command(after_long_help = parameter_list())]
-struct SweepArgs {
-    /// The settings of the sweep's table (gearpair_study::sweep::SweepSettings).
-    #[command(flatten)]
-    settings: TableArgs<SweepSettings>,
-    /// Output folder (sweep.csv, sweep.md, sweep_speed.svg, sweep_mesh.svg)
-    #[arg(long, default_value = "sweep")]
-    out: PathBuf,
-    /// Worker threads (default: all cores)
-    #[arg(long)]
-    threads: Option<usize>,
-    /// Print ISO 6336-1's resonance speed and the linear modes of the held pair, and do not sweep
-    #[arg(long)]
-    linear_only: bool,
-    #[command(flatten)]
-    params: ParamArgs,
-}
-
-#[derive(Args, Debug)]
-struct StepArgs {
-    /// Steps to try [s], comma-separated
-    #[arg(long, value_delimiter = ',')]
-    steps: Vec<f64>,
-    /// Window compared after the transient [s]
-    #[arg(long, default_value_t = 0.1)]
-    window: f64,
-    /// Transient left out [s] (default: from the slowest damped mode)
-    #[arg(long)]
-    discard: Option<f64>,
-    /// Sample interval of the comparison [s]
-    #[arg(long, default_value_t = StudySettings::default().interval)]
-    interval: f64,
-    /// Drive torque on the pinion [N m]
-    #[arg(long, default_value_t = T_IN_RATED)]
-    t_in: f64,
-    #[command(flatten)]
-    params: ParamArgs,
-}
 
 /// Why a command failed; exit code 2 for bad input, 1 for a failed run.
 #[derive(Debug, thiserror::Error)]
@@ -202,18 +60,6 @@ impl CliError {
             _ => 2,
         }
     }
-}
-
-/// The outputs `simulate` writes: the registry's, by the FMU's names.
-fn outputs() -> impl Iterator<Item = &'static Var> {
-    registry::of(Causality::Output)
-}
-
-fn outputs_help() -> String {
-    format!(
-        "Outputs (columns after `time`): {}.\nParameters: see `gearpair study --help`.",
-        outputs().map(|v| v.name).collect::<Vec<_>>().join(", ")
-    )
 }
 
 fn params_of(a: &ParamArgs, base: ParamSet) -> Result<ParamSet, CliError> {
@@ -420,8 +266,8 @@ fn info(a: InfoArgs) -> Result<(), CliError> {
     let p = params_of(&a.params, ParamSet::DEFAULT)?;
     finite(flag(StudyKey::TIn), a.t_in)?;
     print!("{}", gearpair_study::info::summary(&p.params, a.t_in)?);
-    if a.seed_equations {
-        print!("\n{}", gearpair_study::seed_equations::summary(&p.params, a.t_in)?);
+    if a.paper_equations {
+        print!("\n{}", gearpair_study::paper_equations::summary(&p.params, a.t_in)?);
     }
     Ok(())
 }
@@ -452,29 +298,5 @@ fn main() -> ExitCode {
             eprintln!("gearpair: error: {e}");
             ExitCode::from(e.exit_code())
         }
-    }
-}
-
-impl StudyArgs {
-    /// The `study` subcommand's defaults.
-    fn parse_defaults() -> StudyArgs {
-        #[derive(Parser)]
-        struct Wrap {
-            #[command(flatten)]
-            a: StudyArgs,
-        }
-        Wrap::parse_from(["gearpair"]).a
-    }
-}
-
-impl SweepArgs {
-    /// The `sweep` subcommand's defaults, writing into `out`.
-    fn parse_defaults(out: &str) -> SweepArgs {
-        #[derive(Parser)]
-        struct Wrap {
-            #[command(flatten)]
-            a: SweepArgs,
-        }
-        Wrap::parse_from(["gearpair", "--out", out]).a
     }
 }

@@ -49,7 +49,7 @@ def study(*, client=None, progress=True, **settings):
     Returns a dict: "cases" ({"A": {...}, ...}: sigma, its 95 % CI
     half-width, sigma_samples, seeds, psd_frequency, psd, and the other
     statistics), "channels", "te_sigma_scan", "step_study", "t_load",
-    "natural_frequencies", "settings" and more (see the README).
+    "natural_frequencies", "settings" and more (see docs/python.md).
     """
     if client is None:
         return _native.study(progress=progress, **settings)
@@ -88,7 +88,7 @@ def sweep(*, client=None, progress=True, **settings):
     scale of each figure), "iso" (ISO 6336-1 method B: n_e1 and the other
     figures, "ranges" in pinion rpm), "deviations", "modes" ("held", "free":
     frequencies, mesh shares, the mesh mode), "seeds", "settings",
-    "params", "grid_steps" (see the README).
+    "params", "grid_steps" (see docs/python.md).
     """
     if client is None:
         return _native.sweep(progress=progress, **settings)

@@ -1,6 +1,6 @@
 //! `gearpair._native`: the Python package's native module over the
 //! physics core and the study crate (python/gearpair/__init__.py is the
-//! package; python/README section in the top-level README).
+//! package; its documentation is docs/python.md).
 //!
 //! - `parameters()`, `inputs()`, `outputs()`: the registry, under the FMU's names;
 //! - `simulate(...)`: one run on an output grid, as `gearpair simulate`
@@ -227,7 +227,7 @@ fn study_config(params: Option<&Bound<'_, PyDict>>, settings: StudySettings) -> 
 /// line's report (report.md, results.json, psd.csv; the figures are drawn
 /// by the command line only).
 ///
-/// Returns a dict of the figures (see the README). Runs with the GIL
+/// Returns a dict of the figures (see docs/python.md). Runs with the GIL
 /// released, taking it only to call `progress` or `submit`.
 #[pyfunction]
 #[pyo3(signature = (*, params=None, progress=None, submit=None, out=None, command=None, **settings))]

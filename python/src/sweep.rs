@@ -85,7 +85,7 @@ fn run(py: Python<'_>, p: &ParamSet, mut spec: SweepSpec, progress: Progress, su
 /// is run by run_task. out: a folder for the command line's sweep.csv and
 /// sweep.md (the figures are drawn by the command line only).
 ///
-/// Returns a dict (see the README); the numbers of "curves" are bitwise
+/// Returns a dict (see docs/python.md); the numbers of "curves" are bitwise
 /// those of the command line's sweep.csv.
 #[pyfunction]
 #[pyo3(signature = (*, params=None, linear_only=false, progress=None, submit=None, out=None, command=None, **settings))]

@@ -19,8 +19,8 @@
 //!
 //! Forces on the pinion: -P_i n + F_i t, torque -P_i r_bp - F_i X_p,i; on the
 //! gear the opposite forces and the torque +P_i r_bg + F_i X_g,i. With
-//! `friction.direction` 2 or 3 (ablations of the seed's eq. (1)) the friction
-//! force acts along n, or along the seed's printed (sin alpha, -cos alpha),
+//! `friction.direction` 2 or 3 (ablations of the paper's eq. (1)) the friction
+//! force acts along n, or along the paper's printed (sin alpha, -cos alpha),
 //! instead of t, with the same magnitude and arms.
 
 use super::error::ParamError;

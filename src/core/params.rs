@@ -35,11 +35,11 @@ pub enum FrictionDirection {
     /// Singh 2001; He, Gunda & Singh 2007). The model's default.
     Tangent = 1,
     /// Along the line of action, n = (sin alpha_w, cos alpha_w) on the
-    /// pinion, the reading of the seed's eq. (1) in its issue 12 (its
+    /// pinion, one reading of the paper's eq. (1) (its
     /// F_f sin(alpha) in the x equation), with the same magnitude law and
     /// torque arms: an ablation of the paper's form (docs/model.md, section 10).
     LineOfAction = 2,
-    /// The seed's eq. (1) letter by letter: (sin alpha_w, -cos alpha_w) on the
+    /// The paper's eq. (1) letter by letter: (sin alpha_w, -cos alpha_w) on the
     /// pinion, which is n mirrored in y and neither along nor across the line
     /// of action; same magnitude law and torque arms.
     AsPrinted = 3,

@@ -6,7 +6,7 @@
 //! Everything that names a variable is made from [`VARIABLES`]: the FMU's
 //! modelDescription.xml, GUID and get/set dispatch, the serialized FMU state,
 //! the command line's `--set`, TOML files and `simulate` columns, the report's
-//! parameter table and the README's variable list. Value references are
+//! parameter table and the variable list of docs/variables.md. Value references are
 //! written here, one per variable, and never derived from a position;
 //! `modelDescription/value_references.txt` (tests/registry.rs) fails a build
 //! that changes one.

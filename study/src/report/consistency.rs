@@ -1,7 +1,7 @@
 //! The internal consistency of the paper's Tables 3-5, computed from its
 //! values as typed in [`paper`]: the ratios its tables imply, beside what a
 //! single scalar force along the line of action through the base radii
-//! would give, what the seed's printed eq. (1) would give (friction F_f =
+//! would give, what the paper's printed eq. (1) would give (friction F_f =
 //! mu k delta in the x and y equations, the radius of curvature R_p as the
 //! lever), and ours.
 //!
@@ -14,7 +14,7 @@
 //! the lever: tan(a) (1 - mu)/(1 + mu) and R m / (I cos(a) (1 + mu)).
 
 use super::paper::{self, Tables};
-use crate::seed_equations::SeedPair;
+use crate::paper_equations::PaperPair;
 use crate::signal::Estimate;
 
 /// One ratio: its value from the paper's tables, from a single force along
@@ -34,7 +34,7 @@ pub struct RatioRow {
 /// Table 3 (theta over y with Table 4's four-digit sigma_A for the pinion),
 /// beside the models' and ours from the sigmas `ours` of a case in the
 /// order of [`crate::run::CHANNELS`] (m/s^2, rad/s^2).
-pub fn table3_rows(t: &Tables, sp: &SeedPair, ours: Option<&[Estimate]>) -> Vec<RatioRow> {
+pub fn table3_rows(t: &Tables, sp: &PaperPair, ours: Option<&[Estimate]>) -> Vec<RatioRow> {
     let (ta, ca) = (sp.alpha.tan(), sp.alpha.cos());
     let mu = sp.mu0;
     let (r_p, r_g) = sp.radii(0.0);
@@ -111,14 +111,14 @@ mod tests {
     use super::*;
     use gearpair::core::{Model, Params, T_IN_RATED};
 
-    fn sp() -> SeedPair {
-        SeedPair::new(&Model::new(&Params::default()).unwrap(), T_IN_RATED)
+    fn sp() -> PaperPair {
+        PaperPair::new(&Model::new(&Params::default()).unwrap(), T_IN_RATED)
     }
 
     #[test]
     fn ratios_are_computed_from_the_tables_as_typed() {
         let rows = table3_rows(&paper::PAPER, &sp(), None);
-        // The figures: 5.51/15.13 = 0.3642 against tan(20 deg) = 0.3640,
+        // Worked by hand: 5.51/15.13 = 0.3642 against tan(20 deg) = 0.3640,
         // 0.1254/15.13e-3 = 8.29 rad/m against r_bp m_p/(I_p cos a) = 8.29.
         assert!((rows[0].paper - 0.3642).abs() < 5e-5 && (rows[0].single_force - 0.3640).abs() < 5e-5);
         assert!((rows[2].paper - 8.288).abs() < 5e-3 && (rows[2].single_force - 8.290).abs() < 5e-3);

@@ -6,8 +6,8 @@ use super::consistency::{one_factor, scales, table3_rows, RatioRow, Scale};
 use super::format::{list, sig};
 use super::paper;
 use super::readout::{readout, Readout, FLOOR_RANGE, PSD_CHANNELS};
+use crate::paper_equations::PaperPair;
 use crate::run::channel;
-use crate::seed_equations::SeedPair;
 use crate::signal::{increase_pct, Estimate};
 use crate::study::{te_sigma_for_ratio, Variant};
 use crate::{Case, CaseResult, StudyResult};
@@ -141,7 +141,7 @@ impl<'a> Analysis<'a> {
     pub fn new(res: &'a StudyResult) -> Analysis<'a> {
         let f_m = res.f_mesh_nominal;
         let read = res.cases.iter().map(|c| (c.case, (0..6).map(|k| readout(&c.psd[k], f_m)).collect())).collect();
-        let sp = SeedPair::new(&res.model, res.run.t_in);
+        let sp = PaperPair::new(&res.model, res.run.t_in);
         let t = paper::PAPER;
         let consistency =
             Consistency { rows: table3_rows(&t, &sp, res.case(Case::C).map(|c| &c.sigma[..])), t4: scales(&t.t4), t5: scales(&t.t5) };
@@ -314,6 +314,8 @@ impl<'a> Analysis<'a> {
         }
         s += &self.headline_consistency();
         s += &self.headline_variants();
+        // The flag's former name, which still works: the golden study's
+        // headline (tests/golden/study_short.json) holds this text.
         s += " The printed equations themselves are not a runnable formulation (docs/model.md, section 10; `gearpair info --seed-equations`).";
         s
     }

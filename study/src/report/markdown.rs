@@ -459,7 +459,7 @@ fn variants(w: &mut String, a: &Analysis) {
     if !res.friction_ablation.is_empty() {
         let Some(base) = a.incs(Case::C, Case::D) else { return };
         let _ = writeln!(w, "## Friction direction: Table 5 with the friction force turned\n");
-        let _ = writeln!(w, "Cases C and D (= A) with friction.direction = 1 (perpendicular to the line of action, the model), 2 (along the line of action) and 3 (the seed's eq. (1) letter by letter: (sin α, -cos α) on the pinion), the same friction magnitude μ N λ(v_s) and torque arms X_p, X_g. The study's load torque and seeds are the same in every row.\n");
+        let _ = writeln!(w, "Cases C and D (= A) with friction.direction = 1 (perpendicular to the line of action, the model), 2 (along the line of action) and 3 (the paper's eq. (1) letter by letter: (sin α, -cos α) on the pinion), the same friction magnitude μ N λ(v_s) and torque arms X_p, X_g. The study's load torque and seeds are the same in every row.\n");
         let mut rows = vec![(format!("friction.direction={} (base)", res.config.params.friction_direction as i32), base)];
         rows.extend(a.variant_incs(&res.friction_ablation).into_iter().map(|(v, i)| (v.label.clone(), i)));
         variant_rows(w, &rows);

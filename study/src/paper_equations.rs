@@ -1,16 +1,16 @@
-//! The seed's equations (1) as printed, evaluated to measure why they are
+//! The paper's equations (1) as printed, evaluated to measure why they are
 //! not run as a formulation (docs/model.md, section 10). The model never
 //! uses this module; each function is one hand derivation of that section
-//! checked by a small computation, and `gearpair info --seed-equations`
+//! checked by a small computation, and `gearpair info --paper-equations`
 //! prints the figures.
 //!
-//! The seed's eq. (1), with q = [x_p, y_p, theta_p, x_g, y_g, theta_g]:
+//! The paper's eq. (1), with q = [x_p, y_p, theta_p, x_g, y_g, theta_g]:
 //! - m_p x_p'' + k_xp x_p + sin(a) k delta = F_f sin(a), and so on for y and the gear;
 //! - I_p theta_p'' + R_p k delta = T_p, I_g theta_g'' - R_g k delta = -T_g;
 //! - delta = sin(a) (x_p - x_g) + cos(a) (y_p - y_g) + R_p theta_p - R_g theta_g + e;
 //! - R_p = r_bp tan(a) + s, R_g = r_bg tan(a) - s (section 3.2), F_f = mu k delta.
 //!
-//! Supports and mesh stiffness are the model's (the seed gives neither).
+//! Supports and mesh stiffness are the model's (the paper gives neither).
 
 use crate::StudyError;
 use gearpair::core::excitation::{gaussian, Source};
@@ -23,12 +23,12 @@ use std::sync::Arc;
 /// w h <= 2 sqrt(2) (Hairer & Wanner, Solving ODEs II, section IV.2).
 pub const RK4_IMAGINARY_LIMIT: f64 = 2.0 * std::f64::consts::SQRT_2;
 
-/// The seed's step [s] (section 4).
-pub const SEED_STEP: f64 = 0.15e-3;
+/// The paper's step [s] (section 4).
+pub const PAPER_STEP: f64 = 0.15e-3;
 
 /// The pair as the printed equations see it.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SeedPair {
+pub struct PaperPair {
     /// Working pressure angle alpha_w [rad].
     pub alpha: f64,
     /// Base radii r_bp, r_bg [m].
@@ -55,13 +55,13 @@ pub struct SeedPair {
     pub s_path: (f64, f64),
 }
 
-impl SeedPair {
+impl PaperPair {
     /// The pair of `m` driven by `t_p` [N m].
-    pub fn new(m: &Model, t_p: f64) -> SeedPair {
+    pub fn new(m: &Model, t_p: f64) -> PaperPair {
         let (g, p) = (&m.geo, &m.params);
         let n = 4096;
         let k_max = (0..n).map(|i| mesh_stiffness_at(g, &m.k_pair, (i as f64 + 0.5) / n as f64 * g.p_b)).fold(0.0, f64::max);
-        SeedPair {
+        PaperPair {
             alpha: g.alpha_w,
             r_bp: g.pinion.r_b,
             r_bg: g.gear.r_b,
@@ -81,7 +81,7 @@ impl SeedPair {
     }
 
     /// The radii of curvature R_p(s) = r_bp tan(a) + s and R_g(s) = r_bg tan(a) - s [m]
-    /// (seed, section 3.2), s from the pitch point towards the pinion's tip.
+    /// (the paper, section 3.2), s from the pitch point towards the pinion's tip.
     pub fn radii(&self, s: f64) -> (f64, f64) {
         let t = self.alpha.tan();
         (self.r_bp * t + s, self.r_bg * t - s)
@@ -131,8 +131,8 @@ impl SeedPair {
         self.t_p * (self.r_bp + self.r_bg) / (self.r_bp * self.r_bg * self.alpha.tan() * self.j_eq())
     }
 
-    /// The rigid rotation's speed [rad/s] after `t` [s] driven by the seed's
-    /// xi_s of `seed` (the model's contact-position process: Gaussian samples
+    /// The rigid rotation's speed [rad/s] after `t` [s] driven by the paper's
+    /// xi_s of the random seed `seed` (the model's contact-position process: Gaussian samples
     /// every noise.dt, linear in between, integrated exactly).
     pub fn rigid_speed(&self, seed: u32, t: f64) -> f64 {
         let n = (t / self.noise_dt).round() as i64;
@@ -142,7 +142,7 @@ impl SeedPair {
         -self.rigid_gain() * self.sigma_s * integral
     }
 
-    /// The root mean square over `seeds` of [`SeedPair::rigid_speed`] [rad/s].
+    /// The root mean square over `seeds` of [`PaperPair::rigid_speed`] [rad/s].
     pub fn rigid_speed_rms(&self, seeds: std::ops::Range<u32>, t: f64) -> f64 {
         let n = seeds.len() as f64;
         (seeds.map(|s| self.rigid_speed(s, t).powi(2)).sum::<f64>() / n).sqrt()
@@ -191,7 +191,7 @@ impl SeedPair {
     }
 
     /// Largest amplitude over `t_end` [s] of the undamped printed equations,
-    /// unforced, with k_m(t) and s_mu(t) of `m` ([`SeedPair::mesh_at`]) along
+    /// unforced, with k_m(t) and s_mu(t) of `m` ([`PaperPair::mesh_at`]) along
     /// the rigid rotation at `omega` [rad/s] and friction mu_0 as printed (no
     /// reversal: F_f = mu k delta with mu > 0), integrated by RK4 with step
     /// `h` [s] from a 1 um displacement of y_p, relative to that displacement.
@@ -275,7 +275,7 @@ pub const UNDAMPED_SEEDS: std::ops::Range<u32> = 1..5;
 
 /// The pinion.ay standard deviations over [`RECORD_LENGTHS`] of case A's
 /// settings (random TE only, c_L = 0) with the model's damping (first) and
-/// with none (second), as the seed runs it.
+/// with none (second), as the paper runs it.
 pub fn damped_and_undamped(p: &Params, t_in: f64) -> Result<(Vec<f64>, Vec<f64>), StudyError> {
     let base = Params { te_random: true, friction_random: false, contact_random: false, c_load: 0.0, ..p.clone() };
     let undamped = Params { zeta_mesh: 0.0, zeta_bearing: 0.0, ..base.clone() };
@@ -284,18 +284,20 @@ pub fn damped_and_undamped(p: &Params, t_in: f64) -> Result<(Vec<f64>, Vec<f64>)
     Ok((run(&base)?, run(&undamped)?))
 }
 
-/// The readout of `gearpair info --seed-equations` (markdown list).
+/// The readout of `gearpair info --paper-equations` (markdown list).
 pub fn summary(p: &Params, t_in: f64) -> Result<String, StudyError> {
     use std::fmt::Write;
     let m = Model::new(p)?;
-    let sp = SeedPair::new(&m, t_in);
+    let sp = PaperPair::new(&m, t_in);
     let mut w = String::new();
     let um = 1e6;
     let phi = 2.0 * std::f64::consts::PI / p.pinion.z as f64;
     let q = sp.rigid_rotation(phi);
     let (s0, s1) = sp.s_path;
-    let _ =
-        writeln!(w, "Seed's eq. (1) as printed, on the model's pair (supports and mesh stiffness the model's; docs/model.md section 10):");
+    let _ = writeln!(
+        w,
+        "The paper's eq. (1) as printed, on the model's pair (supports and mesh stiffness the model's; docs/model.md section 10):"
+    );
     let _ = writeln!(
         w,
         "- 1. delta under a rigid rotation by one mesh cycle (theta_p = 2 pi / z_p = {phi:.5} rad, theta_g = theta_p r_bp/r_bg): printed delta = {:.1} / {:.1} / {:.1} um at s = {:.2} / 0 / {:.2} mm (= s theta_p (1 + r_bp/r_bg)); with the base radii {:.1e} um. Static deflection T_p/(r_bp k_m) = {:.2} um.",
@@ -341,10 +343,10 @@ pub fn summary(p: &Params, t_in: f64) -> Result<String, StudyError> {
     let w_mean = sp.highest_mode(sp.k_mean, 0.0, 0.0);
     let w_max = sp.highest_mode(sp.k_max, 0.0, 0.0);
     let w_worst = [s0, 0.0, s1].iter().flat_map(|&s| [-sp.mu0, 0.0, sp.mu0].map(|mu| sp.highest_mode(sp.k_max, s, mu))).fold(0.0, f64::max);
-    let h = SEED_STEP;
+    let h = PAPER_STEP;
     let _ = writeln!(
         w,
-        "- 5. the seed's step h = {} ms: highest mode of the printed equations {:.0} Hz at k_m = {:.4e} N/m (w h = {:.3}), {:.0} Hz at the largest stiffness {:.4e} N/m (w h = {:.3}, RK4 gain {:.4} per step), up to {:.0} Hz with friction and s along the path (w h = {:.3}); RK4 is stable for w h <= 2 sqrt(2) = {:.3}.",
+        "- 5. the paper's step h = {} ms: highest mode of the printed equations {:.0} Hz at k_m = {:.4e} N/m (w h = {:.3}), {:.0} Hz at the largest stiffness {:.4e} N/m (w h = {:.3}, RK4 gain {:.4} per step), up to {:.0} Hz with friction and s along the path (w h = {:.3}); RK4 is stable for w h <= 2 sqrt(2) = {:.3}.",
         h * 1e3,
         w_mean / (2.0 * std::f64::consts::PI),
         sp.k_mean,
@@ -369,8 +371,8 @@ pub fn summary(p: &Params, t_in: f64) -> Result<String, StudyError> {
     Ok(w)
 }
 
-/// Steps of the free-vibration runs [s]: the seed's, and two that resolve the mesh mode.
-pub const FREE_STEPS: [f64; 3] = [SEED_STEP, 1e-5, 5e-6];
+/// Steps of the free-vibration runs [s]: the paper's, and two that resolve the mesh mode.
+pub const FREE_STEPS: [f64; 3] = [PAPER_STEP, 1e-5, 5e-6];
 
 fn list_ms(h: &[f64]) -> String {
     h.iter().map(|x| format!("{} ms", x * 1e3)).collect::<Vec<_>>().join(" / ")

@@ -1,13 +1,13 @@
-//! The seed's eq. (1) as printed (docs/model.md, section 10): each hand
+//! The paper's eq. (1) as printed (docs/model.md, section 10): each hand
 //! derivation against its computation.
 
 use gearpair::core::dynamics::{N_STATE, TG, TP};
 use gearpair::core::{Model, Params, T_IN_RATED};
-use gearpair_study::seed_equations::*;
+use gearpair_study::paper_equations::*;
 
-fn pair() -> (Model, SeedPair) {
+fn pair() -> (Model, PaperPair) {
     let m = Model::new(&Params::default()).unwrap();
-    let sp = SeedPair::new(&m, T_IN_RATED);
+    let sp = PaperPair::new(&m, T_IN_RATED);
     (m, sp)
 }
 
@@ -35,7 +35,7 @@ fn printed_delta_is_not_invariant_under_a_rigid_rotation() {
 #[test]
 fn printed_torque_balance_triples_the_static_mesh_force() {
     let (_, sp) = pair();
-    // T_p / (r_bp tan a) against T_p / r_bp: 59.3 kN against 21.6 kN (the seed's pair, 2340.7 N m).
+    // T_p / (r_bp tan a) against T_p / r_bp: 59.3 kN against 21.6 kN (the paper's pair, 2340.7 N m).
     let printed = sp.static_force_printed(0.0);
     assert!((printed - T_IN_RATED / (sp.r_bp * sp.alpha.tan())).abs() < 1e-9 * printed);
     assert!((printed / 1e3 - 59.25).abs() < 0.05, "{printed}");
@@ -58,15 +58,15 @@ fn random_contact_position_drives_a_random_walk_of_the_rigid_rotation() {
 }
 
 #[test]
-fn rk4_limit_and_the_seeds_step() {
+fn rk4_limit_and_the_papers_step() {
     let (m, sp) = pair();
     assert!((rk4_gain(RK4_IMAGINARY_LIMIT) - 1.0).abs() < 1e-12);
     assert!(rk4_gain(0.99 * RK4_IMAGINARY_LIMIT) < 1.0 && rk4_gain(1.01 * RK4_IMAGINARY_LIMIT) > 1.0);
     // Just inside the limit at the mean stiffness, outside at the double-contact peak.
-    let h = SEED_STEP;
+    let h = PAPER_STEP;
     assert!(sp.highest_mode(sp.k_mean, 0.0, 0.0) * h < RK4_IMAGINARY_LIMIT);
     assert!(sp.highest_mode(sp.k_max, 0.0, 0.0) * h > RK4_IMAGINARY_LIMIT);
-    // The undamped printed equations with mu_0 as printed: the seed's step
+    // The undamped printed equations with mu_0 as printed: the paper's step
     // diverges, steps that resolve the mesh mode stay bounded and agree.
     let omega = Params::default().omega0;
     assert!(sp.free_growth(&m, omega, h, 1.0, sp.mu0, false).is_infinite());

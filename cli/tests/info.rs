@@ -1,0 +1,41 @@
+//! `gearpair info`: `--paper-equations` and its former name
+//! `--seed-equations` are one flag.
+
+use std::process::{Command, Output};
+
+fn gearpair(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gearpair")).args(args).output().expect("gearpair runs")
+}
+
+#[test]
+fn paper_equations_and_its_former_name_give_the_same_readout() {
+    let new = gearpair(&["info", "--paper-equations"]);
+    let old = gearpair(&["info", "--seed-equations"]);
+    assert_eq!(new.status.code(), Some(0), "{}", String::from_utf8_lossy(&new.stderr));
+    assert_eq!(old.status.code(), new.status.code());
+    assert_eq!(old.stdout, new.stdout);
+    assert_eq!(old.stderr, new.stderr);
+    let text = String::from_utf8_lossy(&new.stdout);
+    assert!(text.contains("The paper's eq. (1) as printed"), "{text}");
+    // Without the flag the readout stops before the printed equations.
+    let plain = gearpair(&["info"]);
+    assert_eq!(plain.status.code(), Some(0));
+    assert!(new.stdout.starts_with(&plain.stdout) && new.stdout.len() > plain.stdout.len());
+}
+
+#[test]
+fn a_bad_value_with_either_name_exits_2_with_the_same_message() {
+    let new = gearpair(&["info", "--paper-equations", "--t-in", "nan"]);
+    let old = gearpair(&["info", "--seed-equations", "--t-in", "nan"]);
+    assert_eq!(new.status.code(), Some(2));
+    assert_eq!(old.status.code(), Some(2));
+    assert_eq!(old.stderr, new.stderr);
+    assert!(String::from_utf8_lossy(&new.stderr).contains("--t-in"), "{}", String::from_utf8_lossy(&new.stderr));
+}
+
+#[test]
+fn the_former_name_is_hidden_from_the_help() {
+    let help = gearpair(&["info", "--help"]);
+    let text = String::from_utf8_lossy(&help.stdout);
+    assert!(text.contains("--paper-equations") && !text.contains("seed-equations"), "{text}");
+}
