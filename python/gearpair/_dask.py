@@ -11,6 +11,7 @@ nothing is counted twice.
 """
 from __future__ import annotations
 
+import asyncio
 import sys
 
 from . import _native
@@ -54,15 +55,25 @@ class Submitter:
         else:
             raise TypeError("progress: True, False or a callable")
 
-    def __call__(self, label, tasks):
-        from distributed import as_completed
+    def __call__(self, label, tasks, cancelled=lambda: False):
+        """Runs `tasks` on the cluster and returns their outcomes in order;
+        every 0.05 s it asks `cancelled()` (set by Ctrl-C in the calling
+        thread) and, when true, cancels the futures and raises
+        KeyboardInterrupt."""
+        from distributed import wait
 
         futures = self.client.map(run_task, tasks, pure=True)
         try:
-            done = 0
-            for _ in as_completed(futures):
-                done += 1
-                if self.progress is not None:
+            pending, done = set(futures), 0
+            while pending:
+                if cancelled():
+                    raise KeyboardInterrupt("gearpair: cancelled")
+                try:
+                    finished, pending = wait(pending, timeout=0.05, return_when="FIRST_COMPLETED")
+                except (TimeoutError, asyncio.TimeoutError):
+                    continue
+                for _ in finished if self.progress is not None else ():
+                    done += 1
                     self.progress(label, done, len(futures))
             return self.client.gather(futures)
         except BaseException:

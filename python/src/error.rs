@@ -11,7 +11,7 @@ use gearpair_study::paramfile::InputError;
 use gearpair_study::simulate::ScheduleError;
 use gearpair_study::sweep::{SweepError, UnknownChoice};
 use gearpair_study::{SettingsError, StudyError};
-use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyMemoryError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::PyErr;
 
 #[derive(Debug, thiserror::Error)]
@@ -42,6 +42,8 @@ pub enum Error {
     StudySeed,
     #[error("simulation stopped: {0}")]
     Stopped(SimError),
+    #[error("cancelled")]
+    Cancelled,
     #[error("{rows} rows of {columns} outputs do not fit in memory: shorten the run or take a longer interval")]
     Memory { rows: usize, columns: usize },
 }
@@ -52,6 +54,9 @@ impl From<Error> for PyErr {
         match e {
             Error::Type { .. } => PyTypeError::new_err(msg),
             Error::Memory { .. } => PyMemoryError::new_err(msg),
+            Error::Cancelled => PyKeyboardInterrupt::new_err(msg),
+            Error::Study(s) if s.is_cancelled() => PyKeyboardInterrupt::new_err(msg),
+            Error::Sweep(gearpair_study::sweep::SweepError::Cancelled) => PyKeyboardInterrupt::new_err(msg),
             Error::Stopped(_) => PyRuntimeError::new_err(msg),
             Error::Study(s) if !s.is_user_error() => PyRuntimeError::new_err(msg),
             Error::Sweep(s) if !s.is_user_error() => PyRuntimeError::new_err(msg),

@@ -23,6 +23,7 @@
 
 mod convert;
 mod error;
+mod interrupt;
 mod runner;
 mod settings;
 mod sweep;
@@ -31,12 +32,15 @@ use convert::{chosen_outputs, param_set, schedule, signals, study_dict, typed, v
 use error::Error;
 use gearpair::core::registry::{self, Access, Causality, Key, Kind, Var};
 use gearpair::core::{Inputs, Model, ParamSet, T_IN_RATED};
+use gearpair_study::cancel::{Cancel, Halt};
 use gearpair_study::registry::all_names;
 use gearpair_study::report::{write_report, NoFigures};
 use gearpair_study::run::study_inputs;
 use gearpair_study::settings::{finite, run_length, Naming::Keyword};
 use gearpair_study::simulate::{Rows, Signal};
-use gearpair_study::{config, run_study, run_study_on, StudyConfig, StudyKey, StudyResult, StudySettings};
+use gearpair_study::study::run_study_until;
+use gearpair_study::{config, Local, StudyConfig, StudyKey, StudyResult, StudySettings};
+use interrupt::interruptible;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyList};
@@ -108,6 +112,7 @@ fn run_simulation(
     given: Vec<(&'static Var, Signal)>,
     duration: f64,
     interval: f64,
+    cancel: &dyn Cancel,
 ) -> Result<Columns, Error> {
     let given_value = |k: Key| given.iter().find(|(v, _)| v.key == k).map(|(_, s)| s.at(0.0).0);
     let t_in = finite("inputs['T_in']", given_value(Key::TIn).unwrap_or(T_IN_RATED))?;
@@ -117,7 +122,7 @@ fn run_simulation(
         Some(_) => Inputs { t_in, t_load: 0.0, omega_in: p.params.omega0 },
         None => study_inputs(&p.params, t_in)?,
     };
-    let rows = Rows::new(Arc::new(model), p.seed, schedule(defaults, given)?, duration, interval).map_err(Error::Stopped)?;
+    let mut rows = Rows::new(Arc::new(model), p.seed, schedule(defaults, given)?, duration, interval).map_err(Error::Stopped)?;
     let n = rows.rows();
     let memory = || Error::Memory { rows: n, columns: chosen.len() };
     let mut time = Vec::new();
@@ -135,8 +140,11 @@ fn run_simulation(
         };
         cols.push((v, col));
     }
-    for o in rows {
-        let o = o.map_err(Error::Stopped)?;
+    while let Some(o) = rows.next_until(cancel) {
+        let o = o.map_err(|h| match h {
+            Halt::Sim(e) => Error::Stopped(e),
+            Halt::Cancelled => Error::Cancelled,
+        })?;
         time.push(o.t);
         for (v, col) in &mut cols {
             let Access::Output(get) = v.access else { continue };
@@ -182,7 +190,7 @@ fn simulate<'py>(
     run_length((StudyKey::Duration.names(), duration), interval, p.params.h, Keyword).map_err(Error::from)?;
     let chosen = chosen_outputs(outputs)?;
     let given = signals(inputs)?;
-    let columns = py.detach(move || run_simulation(p, model, chosen, given, duration, interval))?;
+    let columns = interruptible(py, move |stop| run_simulation(p, model, chosen, given, duration, interval, &**stop))??;
     let out = PyDict::new(py);
     out.set_item("time", PyArray1::from_vec(py, columns.time))?;
     for (v, col) in columns.cols {
@@ -258,20 +266,20 @@ fn study<'py>(
         Some(_) => return Err(Error::Type { what: "progress".into(), wanted: "True, False or a callable" }.into()),
     };
     let command = command.unwrap_or_else(|| "gearpair.study(...) (Python)".to_string());
-    let (res, raised): (Result<StudyResult, _>, Raised) = match (submit, callback) {
+    let (res, raised): (Result<StudyResult, _>, Raised) = interruptible(py, move |stop| match (submit, callback) {
         (Some(submit), _) => {
             cfg.progress = false;
-            let r = Submit { submit, raised: Raised::default() };
-            let res = py.detach(|| run_study_on(cfg, &r));
+            let r = Submit { submit, raised: Raised::default(), cancel: Arc::clone(stop) };
+            let res = run_study_until(cfg, &r, &**stop);
             (res, r.raised)
         }
         (None, Some(progress)) => {
             let r = LocalReporting { progress, raised: Raised::default() };
-            let res = py.detach(|| run_study_on(cfg, &r));
+            let res = run_study_until(cfg, &r, &**stop);
             (res, r.raised)
         }
-        (None, None) => (py.detach(|| run_study(cfg)), Raised::default()),
-    };
+        (None, None) => (run_study_until(cfg, &Local, &**stop), Raised::default()),
+    })?;
     let res = match res {
         Ok(r) => r,
         Err(e) => return Err(raised.take().unwrap_or_else(|| Error::Study(e).into())),
@@ -295,6 +303,9 @@ fn run_task<'py>(py: Python<'py>, task: &[u8]) -> Bound<'py, PyBytes> {
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // numpy's C API now, at import: loaded later, by a call's first array,
+    // a pending KeyboardInterrupt would fail the load (and panic).
+    PyArray1::<f64>::zeros(m.py(), 0, false);
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("STUDY_DEFAULTS", settings::defaults::<StudySettings>(m.py())?)?;
     m.add("SWEEP_DEFAULTS", settings::defaults::<gearpair_study::sweep::SweepSettings>(m.py())?)?;

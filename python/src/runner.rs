@@ -10,16 +10,17 @@
 //! Python. A Python exception raised there is kept and raised again when
 //! the study returns, as it was.
 
+use crate::interrupt::Cancelled;
 use gearpair::core::ParamSet;
-use gearpair_study::run::{run_realisation, RunStats};
+use gearpair_study::run::{run_realisation_until, RunStats};
 use gearpair_study::sweep::{wire as sweep_wire, SweepError, SweepRunner, SweepTask, TaskResult};
 use gearpair_study::wire::{outcome_from_bytes, Task};
 use gearpair_study::{Batch, Runner, StudyError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyList};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// The first Python exception a runner met.
 #[derive(Default)]
@@ -55,13 +56,17 @@ fn label(b: &Batch<'_>) -> String {
 pub struct Submit {
     pub submit: Py<PyAny>,
     pub raised: Raised,
+    /// The call's cancellation hook, polled by the submitter as `cancelled()`.
+    pub cancel: Arc<AtomicBool>,
 }
 
-/// `submit(label, [task bytes])`: the outcome bytes of each task, in order.
-fn call_submit(submit: &Py<PyAny>, label: &str, tasks: &[Vec<u8>]) -> PyResult<Vec<Vec<u8>>> {
+/// `submit(label, [task bytes], cancelled)`: the outcome bytes of each
+/// task, in order; the submitter cancels its tasks when `cancelled()`.
+fn call_submit(submit: &Py<PyAny>, label: &str, tasks: &[Vec<u8>], cancel: &Arc<AtomicBool>) -> PyResult<Vec<Vec<u8>>> {
     Python::attach(|py| {
         let list = PyList::new(py, tasks.iter().map(|t| PyBytes::new(py, t)))?;
-        let got = submit.call1(py, (label, list))?;
+        let cancelled = Py::new(py, Cancelled(Arc::clone(cancel)))?;
+        let got = submit.call1(py, (label, list, cancelled))?;
         let mut out = Vec::with_capacity(tasks.len());
         for item in got.bind(py).try_iter()? {
             let item = item?;
@@ -81,7 +86,7 @@ impl Runner for Submit {
             .iter()
             .map(|&seed| Task { params: ParamSet { params: b.model.params.clone(), seed }, spec: b.spec.clone() }.to_bytes())
             .collect();
-        let outcomes = call_submit(&self.submit, &label(b), &tasks).map_err(|e| self.raised.stop_study(e))?;
+        let outcomes = call_submit(&self.submit, &label(b), &tasks, &self.cancel).map_err(|e| self.raised.stop_study(e))?;
         outcomes.iter().map(|o| outcome_from_bytes(o)?.map_err(|(message, user)| StudyError::Worker { message, user })).collect()
     }
 }
@@ -90,13 +95,14 @@ impl Runner for Submit {
 pub struct SubmitSweep<'a> {
     pub submit: Py<PyAny>,
     pub raised: &'a Raised,
+    pub cancel: Arc<AtomicBool>,
 }
 
 impl SweepRunner for SubmitSweep<'_> {
     fn run(&self, tasks: &[SweepTask]) -> Result<Vec<TaskResult>, SweepError> {
         let bytes: Vec<Vec<u8>> = tasks.iter().map(SweepTask::to_bytes).collect();
-        let outcomes =
-            call_submit(&self.submit, "sweep", &bytes).map_err(|e| SweepError::Worker { message: self.raised.keep(e), user: false })?;
+        let outcomes = call_submit(&self.submit, "sweep", &bytes, &self.cancel)
+            .map_err(|e| SweepError::Worker { message: self.raised.keep(e), user: false })?;
         outcomes
             .iter()
             .map(|o| sweep_wire::outcome_from_bytes(o)?.map_err(|(message, user)| SweepError::Worker { message, user }))
@@ -118,7 +124,7 @@ impl Runner for LocalReporting {
         b.seeds
             .par_iter()
             .map(|&seed| {
-                let r = run_realisation(b.model, seed, b.spec)?;
+                let r = run_realisation_until(b.model, seed, b.spec, b.cancel)?;
                 let n = done.fetch_add(1, Ordering::SeqCst) + 1;
                 Python::attach(|py| self.progress.call1(py, (&label, n, total)).map(drop)).map_err(|e| self.raised.stop_study(e))?;
                 Ok(r)

@@ -6,6 +6,7 @@
 
 use crate::convert::{param_set, params_dict};
 use crate::error::Error;
+use crate::interrupt::interruptible;
 use crate::runner::{Raised, SubmitSweep};
 use gearpair::core::ParamSet;
 use gearpair_study::iso::{Deviations, IsoResonance};
@@ -14,12 +15,13 @@ use gearpair_study::report::NoFigures;
 use gearpair_study::sweep::analysis::{column, SweepAnalysis, Values};
 use gearpair_study::sweep::linear::Modes;
 use gearpair_study::sweep::point::METRICS;
-use gearpair_study::sweep::{run_sweep, run_sweep_on, sweep_base_params, LocalSweep, SweepError, SweepResult, SweepSettings, SweepSpec};
+use gearpair_study::sweep::{run_sweep_on, sweep_base_params, LocalSweep, SweepError, SweepResult, SweepSettings, SweepSpec};
 use gearpair_study::Naming;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// How the sweep reports its progress.
 enum Progress {
@@ -43,15 +45,15 @@ fn progress_of(progress: Option<&Bound<'_, PyAny>>) -> Result<Progress, Error> {
 /// raised there is raised again as it was.
 fn run(py: Python<'_>, p: &ParamSet, mut spec: SweepSpec, progress: Progress, submit: Option<Py<PyAny>>) -> PyResult<SweepResult> {
     let raised = Raised::default();
-    let res = match (submit, progress) {
+    let res = interruptible(py, |stop| match (submit, progress) {
         (Some(submit), _) => {
             spec.progress = false;
-            let r = SubmitSweep { submit, raised: &raised };
-            py.detach(|| run_sweep_on(&p.params, &spec, &r))
+            let r = SubmitSweep { submit, raised: &raised, cancel: Arc::clone(stop) };
+            run_sweep_on(&p.params, &spec, &r)
         }
         (None, Progress::Bar(shown)) => {
             spec.progress = shown;
-            py.detach(|| run_sweep(&p.params, &spec))
+            run_sweep_on(&p.params, &spec, &LocalSweep { progress: shown, cancel: Some(&**stop), ..LocalSweep::default() })
         }
         (None, Progress::Call(f)) => {
             spec.progress = false;
@@ -59,10 +61,10 @@ fn run(py: Python<'_>, p: &ParamSet, mut spec: SweepSpec, progress: Progress, su
                 Python::attach(|py| f.call1(py, ("sweep", done, total)).map(drop))
                     .map_err(|e| SweepError::Worker { message: raised.keep(e), user: false })
             };
-            let local = LocalSweep { progress: false, after_task: Some(&after) };
-            py.detach(|| run_sweep_on(&p.params, &spec, &local))
+            let local = LocalSweep { progress: false, after_task: Some(&after), cancel: Some(&**stop), ..LocalSweep::default() };
+            run_sweep_on(&p.params, &spec, &local)
         }
-    };
+    })?;
     res.map_err(|e| raised.take().unwrap_or_else(|| Error::Sweep(e).into()))
 }
 

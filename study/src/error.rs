@@ -48,6 +48,18 @@ pub enum StudyError {
     Wire(#[from] crate::wire::WireError),
     #[error(transparent)]
     Settings(#[from] SettingsError),
+    /// Stopped by the caller's cancellation hook (crate::cancel).
+    #[error("the study was cancelled")]
+    Cancelled,
+}
+
+impl From<crate::cancel::Halt> for StudyError {
+    fn from(h: crate::cancel::Halt) -> StudyError {
+        match h {
+            crate::cancel::Halt::Sim(e) => StudyError::Sim(e),
+            crate::cancel::Halt::Cancelled => StudyError::Cancelled,
+        }
+    }
 }
 
 /// A setting of `gearpair study` or `gearpair sweep` (or of their Python
@@ -102,15 +114,24 @@ impl StudyError {
             | StudyError::Report(_)
             | StudyError::RunnerCount { .. }
             | StudyError::RunnerSeed { .. }
-            | StudyError::Wire(_) => false,
+            | StudyError::Wire(_)
+            | StudyError::Cancelled => false,
             StudyError::Worker { user, .. } => *user,
             StudyError::Case { source, .. } => source.is_user_error(),
             _ => true,
         }
     }
 
+    /// True when the caller's cancellation hook stopped the study.
+    pub fn is_cancelled(&self) -> bool {
+        matches!(self, StudyError::Cancelled)
+    }
+
     /// This error, as it happened in `case`.
     pub fn in_case(self, case: Case) -> StudyError {
+        if self.is_cancelled() {
+            return self;
+        }
         StudyError::Case { case, source: Box::new(self) }
     }
 }

@@ -17,6 +17,7 @@
 //! One [`gearpair::core::Model`] is built per case and shared by its
 //! realisations, which differ only in their seed.
 
+pub mod cancel;
 pub mod cases;
 pub mod config;
 pub mod error;

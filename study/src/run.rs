@@ -2,11 +2,12 @@
 //! equilibrium, the start-up transient dropped, outputs sampled on a fixed
 //! grid, reduced to the statistics and spectra the study needs.
 
+use crate::cancel::{self, Cancel, Never, POLL_STEPS};
 use crate::signal::{non_periodic_fraction, std_dev, welch, Psd};
 use crate::StudyError;
 use gearpair::core::integrator::balanced_load_torque;
 use gearpair::core::registry::{Access, Key};
-use gearpair::core::{Inputs, Model, Outputs, ParamError, Params, SimError, Simulation};
+use gearpair::core::{Inputs, Model, Outputs, ParamError, Params, Simulation};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -78,15 +79,21 @@ pub fn study_inputs(p: &Params, t_in: f64) -> Result<Inputs, ParamError> {
 
 /// Mean pinion angular acceleration [rad/s^2] over `window` [s] after the
 /// transient `t_discard` [s] with the inputs `u`: the least-squares slope
-/// of omega_p sampled every `dt` [s].
-pub fn mean_spin_up(model: &Arc<Model>, seed: u32, u: Inputs, t_discard: f64, window: f64, dt: f64) -> Result<f64, SimError> {
+/// of omega_p sampled every `dt` [s]. Stops when `cancel` is set.
+pub fn mean_spin_up(
+    model: &Arc<Model>,
+    seed: u32,
+    u: Inputs,
+    (t_discard, window, dt): (f64, f64, f64),
+    cancel: &dyn Cancel,
+) -> Result<f64, StudyError> {
     let mut sim = Simulation::new(Arc::clone(model), seed, 0.0, u);
-    sim.advance_to(t_discard)?;
+    cancel::advance(&mut sim, t_discard, cancel)?;
     let n = (window / dt).round() as usize;
     let (mut st, mut sw, mut stt, mut stw) = (0.0, 0.0, 0.0, 0.0);
     for i in 1..=n {
         let t = i as f64 * dt;
-        sim.advance_to(t_discard + t)?;
+        cancel::advance(&mut sim, t_discard + t, cancel)?;
         let w = sim.outputs().pinion.omega;
         st += t;
         sw += w;
@@ -102,13 +109,13 @@ pub fn mean_spin_up(model: &Arc<Model>, seed: u32, u: Inputs, t_discard: f64, wi
 /// (quasi-static) corrected twice by dT_load = J_e alpha_p r_bg / r_bp, with
 /// alpha_p from [`mean_spin_up`] over `window` [s] and J_e = I_p + I_g (r_bp / r_bg)^2
 /// the inertia of the rigid rotation referred to the pinion. Returns (static, corrected).
+/// Stops when `cancel` is set.
 pub fn dynamic_load_torque(
     model: &Arc<Model>,
     seed: u32,
     t_in: f64,
-    t_discard: f64,
-    window: f64,
-    dt: f64,
+    (t_discard, window, dt): (f64, f64, f64),
+    cancel: &dyn Cancel,
 ) -> Result<(f64, f64), StudyError> {
     let p = &model.params;
     let t_static = balanced_load_torque(p, t_in, p.omega0)?;
@@ -116,7 +123,7 @@ pub fn dynamic_load_torque(
     let j_e = p.pinion.inertia + p.gear.inertia * ratio * ratio;
     let mut t_load = t_static;
     for _ in 0..2 {
-        let alpha = mean_spin_up(model, seed, Inputs { t_in, t_load, omega_in: p.omega0 }, t_discard, window, dt)?;
+        let alpha = mean_spin_up(model, seed, Inputs { t_in, t_load, omega_in: p.omega0 }, (t_discard, window, dt), cancel)?;
         t_load += j_e * alpha / ratio;
     }
     Ok((t_static, t_load))
@@ -169,12 +176,21 @@ pub fn run_inputs(p: &Params, spec: &RunSpec) -> Inputs {
 
 /// Runs realisation `seed` of `model` as `spec` says (its load torque resolved).
 pub fn run_realisation(model: &Arc<Model>, seed: u32, spec: &RunSpec) -> Result<RunStats, StudyError> {
+    run_realisation_until(model, seed, spec, &Never)
+}
+
+/// [`run_realisation`], stopped with [`StudyError::Cancelled`] when `cancel`
+/// is set (polled every [`POLL_STEPS`] grid steps or so); bitwise the same
+/// otherwise.
+pub fn run_realisation_until(model: &Arc<Model>, seed: u32, spec: &RunSpec, cancel: &dyn Cancel) -> Result<RunStats, StudyError> {
     let p = &model.params;
     let z_p = p.pinion.z as f64;
     let mut sim = Simulation::new(Arc::clone(model), seed, 0.0, run_inputs(p, spec));
     let t0 = spec.t_discard;
-    sim.advance_to(t0)?;
+    cancel::advance(&mut sim, t0, cancel)?;
     let n = spec.n_samples();
+    // Samples between two polls of `cancel`: about POLL_STEPS grid steps.
+    let poll_every = ((POLL_STEPS as f64 * p.h / spec.dt_sample) as usize).max(1);
     let n_snip = ((spec.t_snippet / spec.dt_sample).round() as usize).min(n);
     let mut acc: [Vec<f64>; 6] = Default::default();
     for a in &mut acc {
@@ -199,6 +215,9 @@ pub fn run_realisation(model: &Arc<Model>, seed: u32, spec: &RunSpec) -> Result<
     for i in 0..n {
         // Time on the sample grid, computed from the index (no accumulated round-off).
         let t = t0 + (i + 1) as f64 * spec.dt_sample;
+        if i % poll_every == 0 {
+            cancel::poll(cancel)?;
+        }
         sim.advance_to(t)?;
         let o = sim.outputs();
         let c = channels_of(&o);

@@ -18,6 +18,7 @@
 //! (docs/fmi.md), so a table time between grid points takes effect at the
 //! grid point before it.
 
+use crate::cancel::{self, Cancel, Halt, Never};
 use gearpair::core::integrator::GRID_TOL;
 use gearpair::core::registry::{self, Access, Causality, Key, Var};
 use gearpair::core::{Inputs, Model, Outputs, SimError, Simulation};
@@ -217,25 +218,23 @@ impl Rows {
         self.n + 1
     }
 
-    fn advance(&mut self, t_out: f64) -> Result<Outputs, SimError> {
+    fn advance(&mut self, t_out: f64, cancel: &dyn Cancel) -> Result<Outputs, Halt> {
         // A table time at the output time (within the grid's tolerance) is
         // applied before the row: the row shows the inputs from then on.
         let reach = t_out + GRID_TOL * self.sim.model().params.h;
         while let Some(&b) = self.breaks.get(self.next_break).filter(|&&b| b <= reach) {
-            self.sim.advance_to(b)?;
+            cancel::advance(&mut self.sim, b, cancel)?;
             let (u, du) = self.schedule.at(b);
             self.sim.set_input_ramp(u, du)?;
             self.next_break += 1;
         }
-        self.sim.advance_to(t_out)?;
+        cancel::advance(&mut self.sim, t_out, cancel)?;
         Ok(self.sim.outputs())
     }
-}
 
-impl Iterator for Rows {
-    type Item = Result<Outputs, SimError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
+    /// The next row, as [`Iterator::next`], stopped with [`Halt::Cancelled`]
+    /// when `cancel` is set (polled every [`cancel::POLL_STEPS`] grid steps).
+    pub fn next_until(&mut self, cancel: &dyn Cancel) -> Option<Result<Outputs, Halt>> {
         if self.failed || self.i > self.n {
             return None;
         }
@@ -244,9 +243,22 @@ impl Iterator for Rows {
         if i == 0 {
             return Some(Ok(self.sim.outputs()));
         }
-        let r = self.advance(i as f64 * self.interval);
+        let r = self.advance(i as f64 * self.interval, cancel);
         self.failed = r.is_err();
         Some(r)
+    }
+}
+
+impl Iterator for Rows {
+    type Item = Result<Outputs, SimError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        self.next_until(&Never).map(|r| {
+            r.map_err(|h| match h {
+                Halt::Sim(e) => e,
+                Halt::Cancelled => unreachable!("Never does not cancel"),
+            })
+        })
     }
 }
 

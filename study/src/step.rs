@@ -2,6 +2,7 @@
 //! RMS error of the dynamic transmission error against a run with h/8, and
 //! the largest step that does not diverge (the paper's 0.15 ms among them).
 
+use crate::cancel::{self, Cancel, Halt, Never};
 use crate::config::StudyKey;
 use crate::registry::WINDOW;
 use crate::run::study_inputs;
@@ -105,7 +106,7 @@ type Record = Result<Vec<f64>, f64>;
 
 /// The DTE record of a run with step `h`. A run whose DTE leaves
 /// +-[`BLOW_UP`] of its initial value counts as diverged.
-fn dte_record(p: &Params, h: f64, spec: &StepSpec) -> Result<Record, StudyError> {
+fn dte_record(p: &Params, h: f64, spec: &StepSpec, cancel: &dyn Cancel) -> Result<Record, StudyError> {
     let mut q = p.clone();
     q.set(Key::SolverH, h)?;
     let inputs = study_inputs(&q, spec.t_in)?;
@@ -116,9 +117,9 @@ fn dte_record(p: &Params, h: f64, spec: &StepSpec) -> Result<Record, StudyError>
     let mut out = Vec::with_capacity(n);
     for i in 1..=n_skip + n {
         let t = i as f64 * spec.dt_sample;
-        match sim.advance_to(t) {
+        match cancel::advance(&mut sim, t, cancel) {
             Ok(()) => {}
-            Err(SimError::Diverged { t }) => return Ok(Err(t)),
+            Err(Halt::Sim(SimError::Diverged { t })) => return Ok(Err(t)),
             Err(e) => return Err(e.into()),
         }
         let dte = sim.outputs().mesh.dte;
@@ -150,11 +151,11 @@ fn check(spec: &StepSpec) -> Result<(), StudyError> {
 }
 
 /// One row: the run with h against its reference with h / ref_factor.
-fn row(p: &Params, h: f64, spec: &StepSpec) -> Result<(StepRow, f64), StudyError> {
+fn row(p: &Params, h: f64, spec: &StepSpec, cancel: &dyn Cancel) -> Result<(StepRow, f64), StudyError> {
     let t = std::time::Instant::now();
-    let run = dte_record(p, h, spec)?;
+    let run = dte_record(p, h, spec, cancel)?;
     let wall = t.elapsed().as_secs_f64();
-    let reference = dte_record(p, h / spec.ref_factor, spec)?;
+    let reference = dte_record(p, h / spec.ref_factor, spec, cancel)?;
     let (diverged, rms_error, rel_error, fluct) = match (&run, &reference) {
         (Ok(a), Ok(r)) => {
             let rms = (a.iter().zip(r).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / a.len() as f64).sqrt();
@@ -169,6 +170,11 @@ fn row(p: &Params, h: f64, spec: &StepSpec) -> Result<(StepRow, f64), StudyError
 
 /// Runs the step-size study on parameters `p` (solver.h is overridden).
 pub fn step_study(p: &Params, spec: &StepSpec) -> Result<StepStudy, StudyError> {
+    step_study_until(p, spec, &Never)
+}
+
+/// [`step_study`], stopped with [`StudyError::Cancelled`] when `cancel` is set.
+pub fn step_study_until(p: &Params, spec: &StepSpec, cancel: &dyn Cancel) -> Result<StepStudy, StudyError> {
     check(spec)?;
     let model = Model::new(p)?;
     let mut rows = Vec::new();
@@ -176,7 +182,7 @@ pub fn step_study(p: &Params, spec: &StepSpec) -> Result<StepStudy, StudyError> 
     let mut h_sorted = spec.steps.clone();
     h_sorted.sort_by(|a, b| a.total_cmp(b));
     for &h in &h_sorted {
-        let (r, fluct) = row(p, h, spec)?;
+        let (r, fluct) = row(p, h, spec, cancel)?;
         if dte_rms.is_nan() && fluct.is_finite() {
             dte_rms = fluct;
         }
@@ -188,7 +194,7 @@ pub fn step_study(p: &Params, spec: &StepSpec) -> Result<StepStudy, StudyError> 
         (Some(mut lo), Some(mut hi)) => {
             for _ in 0..BISECTIONS {
                 let mid = 0.5 * (lo + hi);
-                if dte_record(p, mid, spec)?.is_ok() {
+                if dte_record(p, mid, spec, cancel)?.is_ok() {
                     lo = mid;
                 } else {
                     hi = mid;

@@ -1,9 +1,10 @@
 //! Running the study: every case over realisations (a model per case,
 //! shared by its realisations), the sensitivity scan and the step study.
 
+use crate::cancel::{self, Cancel, Never};
 use crate::config::Resolved;
 use crate::progress::{self, Progress};
-use crate::run::{dynamic_load_torque, run_realisation, RunSpec, RunStats, Snippet};
+use crate::run::{dynamic_load_torque, run_realisation_until, RunSpec, RunStats, Snippet};
 use crate::signal::{self, Estimate, Psd};
 use crate::step::{self, StepSpec, StepStudy};
 use crate::{Case, StudyConfig, StudyError};
@@ -126,6 +127,9 @@ pub struct Batch<'a> {
     pub seeds: Vec<u32>,
     /// The case's progress bar (hidden when the study shows none).
     pub progress: &'a dyn Progress,
+    /// The caller's cancellation hook: a runner polls it between chunks of
+    /// work (crate::cancel) and stops with [`StudyError::Cancelled`].
+    pub cancel: &'a dyn Cancel,
 }
 
 /// Where the realisations of a study run: [`Local`] on this process's
@@ -148,7 +152,7 @@ impl Runner for Local {
             .seeds
             .par_iter()
             .map(|&seed| {
-                let out = run_realisation(batch.model, seed, batch.spec);
+                let out = run_realisation_until(batch.model, seed, batch.spec, batch.cancel);
                 batch.progress.inc(1);
                 out
             })
@@ -170,6 +174,17 @@ pub fn run_case(cfg: &StudyConfig, run: &RunSpec, case: Case) -> Result<CaseResu
 
 /// [`run_case`] with its realisations run by `runner`.
 pub fn run_case_on(cfg: &StudyConfig, run: &RunSpec, case: Case, runner: &dyn Runner) -> Result<CaseResult, StudyError> {
+    run_case_until(cfg, run, case, runner, &Never)
+}
+
+/// [`run_case_on`], stopped with [`StudyError::Cancelled`] when `cancel` is set.
+pub fn run_case_until(
+    cfg: &StudyConfig,
+    run: &RunSpec,
+    case: Case,
+    runner: &dyn Runner,
+    cancel: &dyn Cancel,
+) -> Result<CaseResult, StudyError> {
     let start = Instant::now();
     let base = case.apply(&cfg.params);
     let model = Arc::new(Model::new(&base)?);
@@ -187,7 +202,8 @@ pub fn run_case_on(cfg: &StudyConfig, run: &RunSpec, case: Case, runner: &dyn Ru
             cfg.batch.min(cfg.max_realisations - done)
         };
         let seeds: Vec<u32> = (done..done + want).map(|r| cfg.base_seed + r as u32).collect();
-        let got = runner.run(&Batch { case, model: &model, spec: run, seeds: seeds.clone(), progress: pb.as_ref() })?;
+        cancel::poll(cancel)?;
+        let got = runner.run(&Batch { case, model: &model, spec: run, seeds: seeds.clone(), progress: pb.as_ref(), cancel })?;
         if got.len() != want {
             return Err(StudyError::RunnerCount { asked: want, got: got.len() });
         }
@@ -253,7 +269,7 @@ pub fn aggregate(case: Case, params: Params, deterministic: bool, reals: Vec<Run
 /// Every requested case, once each in letter order; a case with the same
 /// settings as one already run (as D is A) reuses its realisations, which
 /// would be identical seed for seed.
-fn run_cases(cfg: &StudyConfig, run: &RunSpec, runner: &dyn Runner) -> Result<Vec<CaseResult>, StudyError> {
+fn run_cases(cfg: &StudyConfig, run: &RunSpec, runner: &dyn Runner, cancel: &dyn Cancel) -> Result<Vec<CaseResult>, StudyError> {
     let mut cases: Vec<CaseResult> = Vec::new();
     let mut order = cfg.cases.clone();
     order.sort();
@@ -268,31 +284,42 @@ fn run_cases(cfg: &StudyConfig, run: &RunSpec, runner: &dyn Runner) -> Result<Ve
             cases.push(copy);
             continue;
         }
-        cases.push(run_case_on(cfg, run, c, runner).map_err(|e| e.in_case(c))?);
+        cases.push(run_case_until(cfg, run, c, runner, cancel).map_err(|e| e.in_case(c))?);
     }
     Ok(cases)
 }
 
 /// Sensitivity: case A with larger random TE, few realisations each.
-fn te_sigma_scan(cfg: &StudyConfig, run: &RunSpec, runner: &dyn Runner) -> Result<Vec<(f64, Vec<Estimate>)>, StudyError> {
+fn te_sigma_scan(
+    cfg: &StudyConfig,
+    run: &RunSpec,
+    runner: &dyn Runner,
+    cancel: &dyn Cancel,
+) -> Result<Vec<(f64, Vec<Estimate>)>, StudyError> {
     let mut out = Vec::new();
     for &f in &cfg.te_sigma_scan {
         let mut c = cfg.clone();
         c.params.te_sigma = cfg.params.te_sigma * f;
         c.min_realisations = cfg.min_realisations.min(SCAN_REALISATIONS);
         c.max_realisations = c.min_realisations;
-        let r = run_case_on(&c, run, Case::A, runner).map_err(|e| e.in_case(Case::A))?;
+        let r = run_case_until(&c, run, Case::A, runner, cancel).map_err(|e| e.in_case(Case::A))?;
         out.push((c.params.te_sigma, r.sigma));
     }
     Ok(out)
 }
 
 /// Cases A and C of `cfg` with the parameters `params`.
-fn run_variant(cfg: &StudyConfig, run: &RunSpec, label: String, params: Params, runner: &dyn Runner) -> Result<Variant, StudyError> {
+fn run_variant(
+    cfg: &StudyConfig,
+    run: &RunSpec,
+    label: String,
+    params: Params,
+    (runner, cancel): (&dyn Runner, &dyn Cancel),
+) -> Result<Variant, StudyError> {
     let mut c = cfg.clone();
     c.params = params.clone();
-    let a = run_case_on(&c, run, Case::A, runner).map_err(|e| e.in_case(Case::A))?;
-    let cc = run_case_on(&c, run, Case::C, runner).map_err(|e| e.in_case(Case::C))?;
+    let a = run_case_until(&c, run, Case::A, runner, cancel).map_err(|e| e.in_case(Case::A))?;
+    let cc = run_case_until(&c, run, Case::C, runner, cancel).map_err(|e| e.in_case(Case::C))?;
     Ok(Variant { label, params, a, c: cc })
 }
 
@@ -301,7 +328,12 @@ fn has(cases: &[CaseResult], c: Case) -> Option<&CaseResult> {
 }
 
 /// Cases A and C at the te.sigma where A's rise over B is Table 4's (pinion y).
-fn calibrated(cfg: &StudyConfig, run: &RunSpec, cases: &[CaseResult], runner: &dyn Runner) -> Result<Option<Variant>, StudyError> {
+fn calibrated(
+    cfg: &StudyConfig,
+    run: &RunSpec,
+    cases: &[CaseResult],
+    runner: (&dyn Runner, &dyn Cancel),
+) -> Result<Option<Variant>, StudyError> {
     let (Some(a), Some(b), Some(_)) = (has(cases, Case::A), has(cases, Case::B), has(cases, Case::C)) else { return Ok(None) };
     if !cfg.calibrate {
         return Ok(None);
@@ -313,7 +345,12 @@ fn calibrated(cfg: &StudyConfig, run: &RunSpec, cases: &[CaseResult], runner: &d
 }
 
 /// Cases A and C with every friction direction other than the base's.
-fn friction_ablation(cfg: &StudyConfig, run: &RunSpec, cases: &[CaseResult], runner: &dyn Runner) -> Result<Vec<Variant>, StudyError> {
+fn friction_ablation(
+    cfg: &StudyConfig,
+    run: &RunSpec,
+    cases: &[CaseResult],
+    runner: (&dyn Runner, &dyn Cancel),
+) -> Result<Vec<Variant>, StudyError> {
     if !cfg.friction_ablation || has(cases, Case::A).is_none() || has(cases, Case::C).is_none() {
         return Ok(Vec::new());
     }
@@ -338,6 +375,13 @@ pub fn run_study(cfg: StudyConfig) -> Result<StudyResult, StudyError> {
 /// and the variants run by `runner`; the load balance and the step study
 /// run here.
 pub fn run_study_on(cfg: StudyConfig, runner: &dyn Runner) -> Result<StudyResult, StudyError> {
+    run_study_until(cfg, runner, &Never)
+}
+
+/// [`run_study_on`], stopped with [`StudyError::Cancelled`] when `cancel`
+/// is set: polled between chunks of integration work here and by the
+/// runner (each [`Batch`] carries it); bitwise the same otherwise.
+pub fn run_study_until(cfg: StudyConfig, runner: &dyn Runner, cancel: &dyn Cancel) -> Result<StudyResult, StudyError> {
     let start = Instant::now();
     let model = Arc::new(Model::new(&cfg.params)?);
     let Resolved { t_discard, nperseg } = cfg.resolve(&model)?;
@@ -346,16 +390,17 @@ pub fn run_study_on(cfg: StudyConfig, runner: &dyn Runner) -> Result<StudyResult
         Some(t_load) => (crate::run::study_inputs(&cfg.params, cfg.run.t_in)?.t_load, t_load),
         None => {
             let b = Arc::new(Model::new(&Case::B.apply(&cfg.params))?);
-            dynamic_load_torque(&b, cfg.base_seed, cfg.run.t_in, t_discard, LOAD_BALANCE_WINDOW, LOAD_BALANCE_DT)
+            dynamic_load_torque(&b, cfg.base_seed, cfg.run.t_in, (t_discard, LOAD_BALANCE_WINDOW, LOAD_BALANCE_DT), cancel)
                 .map_err(|e| e.in_case(Case::B))?
         }
     };
     let run = cfg.run.spec(t_discard, t_load, nperseg);
-    let cases = run_cases(&cfg, &run, runner)?;
-    let te_sigma_scan = te_sigma_scan(&cfg, &run, runner)?;
-    let calibrated = calibrated(&cfg, &run, &cases, runner)?;
-    let friction_ablation = friction_ablation(&cfg, &run, &cases, runner)?;
-    let step = if cfg.step_sizes.is_empty() { None } else { Some(step::step_study(&cfg.params, &StepSpec::for_study(&cfg, &run))?) };
+    let cases = run_cases(&cfg, &run, runner, cancel)?;
+    let te_sigma_scan = te_sigma_scan(&cfg, &run, runner, cancel)?;
+    let calibrated = calibrated(&cfg, &run, &cases, (runner, cancel))?;
+    let friction_ablation = friction_ablation(&cfg, &run, &cases, (runner, cancel))?;
+    let step =
+        if cfg.step_sizes.is_empty() { None } else { Some(step::step_study_until(&cfg.params, &StepSpec::for_study(&cfg, &run), cancel)?) };
     Ok(StudyResult {
         natural_frequencies: model.natural_frequencies(),
         slowest_decay: model.slowest_decay(),

@@ -381,13 +381,20 @@ pub enum SweepError {
     Worker { message: String, user: bool },
     #[error(transparent)]
     Wire(#[from] crate::wire::WireError),
+    /// Stopped by the caller's cancellation hook (crate::cancel).
+    #[error("the sweep was cancelled")]
+    Cancelled,
 }
 
 impl SweepError {
     /// True when the user's input is wrong (exit 2), false when a run failed (exit 1).
     pub fn is_user_error(&self) -> bool {
         match self {
-            SweepError::Sim { .. } | SweepError::RunnerCount { .. } | SweepError::RunnerMismatch { .. } | SweepError::Wire(_) => false,
+            SweepError::Sim { .. }
+            | SweepError::RunnerCount { .. }
+            | SweepError::RunnerMismatch { .. }
+            | SweepError::Wire(_)
+            | SweepError::Cancelled => false,
             SweepError::Worker { user, .. } => *user,
             _ => true,
         }
@@ -507,7 +514,7 @@ fn at_speed(p: &Params, n_rpm: f64) -> Params {
 /// Runs the sweep of `params` (held by the speed-driven mode) as `spec`
 /// says, its tasks on rayon's pool here.
 pub fn run_sweep(params: &Params, spec: &SweepSpec) -> Result<SweepResult, SweepError> {
-    run_sweep_on(params, spec, &LocalSweep { progress: spec.progress, after_task: None })
+    run_sweep_on(params, spec, &LocalSweep { progress: spec.progress, ..LocalSweep::default() })
 }
 
 /// [`run_sweep`] with its tasks run by `runner`: the plan and the

@@ -13,6 +13,7 @@
 use super::linear::Modes;
 use super::point::{self, PointStats, N_METRICS};
 use super::{at_speed, check_params, load_torque, rad_per_s, settle_of, Curve, Leg, PointResult, SweepError, SweepResult, SweepSpec};
+use crate::cancel::{self, Cancel, Halt, Never};
 use crate::iso::{Deviations, IsoResonance};
 use crate::settings::Naming;
 use crate::signal::Estimate;
@@ -65,19 +66,21 @@ impl SweepTask {
 
     /// Runs the task, its model built here.
     pub fn run(&self) -> Result<TaskResult, SweepError> {
-        self.run_on(&Arc::new(self.model()?), &|| ())
+        self.run_on(&Arc::new(self.model()?), &|| (), &Never)
     }
 
     /// Runs the task on `model` (the task's [`SweepTask::model`], maybe
     /// shared with other tasks); `on_speed` is called after each speed.
-    pub fn run_on(&self, model: &Arc<Model>, on_speed: &(dyn Fn() + Sync)) -> Result<TaskResult, SweepError> {
+    /// Stops with [`SweepError::Cancelled`] when `cancel` is set (polled
+    /// every [`cancel::POLL_STEPS`] grid steps); bitwise the same otherwise.
+    pub fn run_on(&self, model: &Arc<Model>, on_speed: &(dyn Fn() + Sync), cancel: &dyn Cancel) -> Result<TaskResult, SweepError> {
         let mut sim = Simulation::new(Arc::clone(model), self.params.seed, 0.0, self.inputs(0, model.params.omega0));
         let mut points = Vec::with_capacity(self.speeds.len());
         for j in 0..self.speeds.len() {
             if j > 0 {
-                self.ramp(&mut sim, j)?;
+                self.ramp(&mut sim, j, cancel)?;
             }
-            points.push(self.measure(&mut sim, j)?);
+            points.push(self.measure(&mut sim, j, cancel)?);
             on_speed();
         }
         Ok(TaskResult { seed: self.params.seed, points, grid_steps: sim.state().k })
@@ -90,29 +93,36 @@ impl SweepTask {
 
     /// Ramps omega_in linearly from visit j - 1's speed to visit j's over
     /// one settling time, with visit j's load.
-    fn ramp(&self, sim: &mut Simulation, j: usize) -> Result<(), SweepError> {
+    fn ramp(&self, sim: &mut Simulation, j: usize, cancel: &dyn Cancel) -> Result<(), SweepError> {
         let h = sim.model().params.h;
         let (w0, w) = (rad_per_s(self.speeds[j - 1]), rad_per_s(self.speeds[j]));
         let du = Inputs { omega_in: (w - w0) / (self.settle_steps as f64 * h), ..Inputs::default() };
         sim.set_input_ramp(self.inputs(j, w0), du).map_err(|e| self.fail(j, h, e))?;
         let k = sim.state().k + self.settle_steps;
-        sim.advance_to(k as f64 * h).map_err(|e| self.fail(j, h, e))?;
+        cancel::advance(sim, k as f64 * h, cancel).map_err(|e| self.halt(j, h, e))?;
         sim.set_inputs(self.inputs(j, w)).map_err(|e| self.fail(j, h, e))
     }
 
     /// Settles and records visit j.
-    fn measure(&self, sim: &mut Simulation, j: usize) -> Result<PointStats, SweepError> {
+    fn measure(&self, sim: &mut Simulation, j: usize, cancel: &dyn Cancel) -> Result<PointStats, SweepError> {
         let h = sim.model().params.h;
         let k = sim.state().k + self.settle_steps;
-        sim.advance_to(k as f64 * h).map_err(|e| self.fail(j, h, e))?;
+        cancel::advance(sim, k as f64 * h, cancel).map_err(|e| self.halt(j, h, e))?;
         let steps = self.record_steps(sim.model(), j);
-        point::record(sim, steps, self.f_static).map_err(|e| self.fail(j, h, e))
+        point::record(sim, steps, self.f_static, cancel).map_err(|e| self.halt(j, h, e))
     }
 
     /// Grid steps of the record at visit j: the whole mesh cycles asked for.
     fn record_steps(&self, model: &Model, j: usize) -> u64 {
         let f_m = model.mesh_frequency(rad_per_s(self.speeds[j]));
         ((self.cycles as f64 / f_m / model.params.h).round() as u64).max(1)
+    }
+
+    fn halt(&self, j: usize, h: f64, e: Halt) -> SweepError {
+        match e {
+            Halt::Sim(e) => self.fail(j, h, e),
+            Halt::Cancelled => SweepError::Cancelled,
+        }
     }
 
     fn fail(&self, j: usize, h: f64, e: SimError) -> SweepError {
@@ -139,6 +149,12 @@ pub struct LocalSweep<'a> {
     pub progress: bool,
     /// Called with (tasks done, tasks) after each task; an error stops the sweep.
     pub after_task: Option<&'a (dyn Fn(usize, usize) -> Result<(), SweepError> + Sync)>,
+    /// Called with (speeds done, speeds) after each speed of any task; an
+    /// error stops the sweep at the task's next speed.
+    pub after_speed: Option<&'a (dyn Fn(usize, usize) + Sync)>,
+    /// The caller's cancellation hook (crate::cancel): when set, the tasks
+    /// stop with [`SweepError::Cancelled`].
+    pub cancel: Option<&'a dyn Cancel>,
 }
 
 impl SweepRunner for LocalSweep<'_> {
@@ -146,11 +162,21 @@ impl SweepRunner for LocalSweep<'_> {
         let models = shared_models(tasks)?;
         let pb = crate::progress::bar(self.progress, "sweep", "speeds", tasks.iter().map(|t| t.speeds.len() as u64).sum());
         let done = AtomicUsize::new(0);
+        let speeds_done = AtomicUsize::new(0);
+        let speeds: usize = tasks.iter().map(|t| t.speeds.len()).sum();
+        let on_speed = || {
+            pb.inc(1);
+            let n = speeds_done.fetch_add(1, Ordering::SeqCst) + 1;
+            if let Some(f) = self.after_speed {
+                f(n, speeds);
+            }
+        };
+        let cancel = self.cancel.unwrap_or(&Never);
         let out = tasks
             .par_iter()
             .zip(models.par_iter())
             .map(|(t, m)| {
-                let r = t.run_on(m, &|| pb.inc(1))?;
+                let r = t.run_on(m, &on_speed, cancel)?;
                 let n = done.fetch_add(1, Ordering::SeqCst) + 1;
                 if let Some(after) = self.after_task {
                     after(n, tasks.len())?;

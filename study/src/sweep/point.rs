@@ -2,8 +2,9 @@
 //! record of whole mesh cycles, reduced on the fly (no storage, no
 //! allocation in the loop) to the figures of [`PointStats`].
 
+use crate::cancel::{self, Cancel, Halt, POLL_STEPS};
 use crate::run::channels_of;
-use gearpair::core::{Outputs, SimError, Simulation};
+use gearpair::core::{Outputs, Simulation};
 
 /// The figures of one speed. Lengths in m, accelerations in m/s^2 and
 /// rad/s^2, speeds in rad/s, shares and factors dimensionless.
@@ -230,13 +231,16 @@ impl Accumulator {
 /// Records `steps` grid steps of `sim` from its current grid point, the
 /// outputs after each, and reduces them; `f_static` is the static mesh
 /// force T_in / r_bp [N]. Err: the run diverged (the simulation keeps the
-/// state before the failing step).
-pub fn record(sim: &mut Simulation, steps: u64, f_static: f64) -> Result<PointStats, SimError> {
+/// state before the failing step). `cancel` is polled every [`POLL_STEPS`] steps.
+pub fn record(sim: &mut Simulation, steps: u64, f_static: f64, cancel: &dyn Cancel) -> Result<PointStats, Halt> {
     let h = sim.model().params.h;
     let z_p = sim.model().params.pinion.z as f64;
     let k0 = sim.state().k;
     let mut acc = Accumulator::default();
     for j in 1..=steps {
+        if j % POLL_STEPS == 0 {
+            cancel::poll(cancel)?;
+        }
         sim.advance_to((k0 + j) as f64 * h)?;
         acc.push(&sim.outputs(), z_p);
     }
