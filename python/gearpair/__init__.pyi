@@ -1,10 +1,17 @@
 # Generated from the settings tables of the study crate (study/src/registry.rs);
 # rewrite with: GEARPAIR_WRITE_DOCS=1 cargo test -p gearpair-study --test settings_docs
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from os import PathLike
-from typing import Any
+from typing import Any, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from ._results import StudyResult as StudyResult, SweepResult as SweepResult
 
 __version__: str
+
+Progress = Union[bool, Callable[[str, int, int], object]]
 
 def parameters() -> list[dict[str, Any]]: ...
 def inputs() -> list[dict[str, Any]]: ...
@@ -12,15 +19,16 @@ def outputs() -> list[dict[str, Any]]: ...
 def simulate(
     duration: float,
     interval: float,
-    params: dict[str, float | int | bool] | None = None,
-    outputs: list[str] | None = None,
-    inputs: dict[str, Any] | None = None,
-) -> dict[str, Any]: ...
+    params: Mapping[str, float | int | bool] | None = None,
+    outputs: str | Sequence[str] | None = None,
+    inputs: Mapping[str, Any] | None = None,
+    progress: Progress = False,
+) -> npt.NDArray[np.void]: ...
 def study(
     *,
     client: Any = None,
-    progress: bool | Callable[[str, int, int], object] = True,
-    params: dict[str, float | int | bool] | None = None,
+    progress: Progress = True,
+    params: Mapping[str, float | int | bool] | None = None,
     realisations: int = 64,
     min_realisations: int = 12,
     batch: int = 8,
@@ -29,21 +37,21 @@ def study(
     discard: float | None = None,
     interval: float = 1e-05,
     seed: int = 1,
-    cases: list[str] = ["A", "B", "C", "D"],
+    cases: str | list[str] = ["A", "B", "C", "D"],
     t_in: float = 2340.7,
     nperseg: int = 16384,
     step_study: bool = True,
     calibration: bool = True,
     ablation: bool = True,
-    te_sigma_scan: list[float] = [2.0, 4.0, 8.0],
+    te_sigma_scan: float | list[float] = [2.0, 4.0, 8.0],
     out: str | PathLike[str] | None = None,
     command: str | None = None,
-) -> dict[str, Any]: ...
+) -> StudyResult: ...
 def sweep(
     *,
     client: Any = None,
-    progress: bool | Callable[[str, int, int], object] = True,
-    params: dict[str, float | int | bool] | None = None,
+    progress: Progress = True,
+    params: Mapping[str, float | int | bool] | None = None,
     from_rpm: float = 500.0,
     to_rpm: float = 9000.0,
     points: int = 86,
@@ -57,4 +65,4 @@ def sweep(
     linear_only: bool = False,
     out: str | PathLike[str] | None = None,
     command: str | None = None,
-) -> dict[str, Any]: ...
+) -> SweepResult: ...

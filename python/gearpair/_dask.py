@@ -12,7 +12,6 @@ nothing is counted twice.
 from __future__ import annotations
 
 import asyncio
-import sys
 
 from . import _native
 
@@ -22,38 +21,18 @@ def run_task(task: bytes) -> bytes:
     return _native.run_task(task)
 
 
-class _Line:
-    """A progress line per batch on stderr, when stderr is a terminal (as
-    the command line's progress bar); `what` names the tasks."""
-
-    def __init__(self, what):
-        self.what = what
-
-    def __call__(self, label, done, total):
-        if not sys.stderr.isatty():
-            return
-        end = "\n" if done == total else ""
-        print(f"\rgearpair {label}: {done}/{total} {self.what}", end=end, file=sys.stderr, flush=True)
-
-
 class Submitter:
-    """submit(label, tasks) -> outcomes for ``gearpair._native.study`` and
-    ``gearpair._native.sweep``; `what` names the tasks in the progress line."""
+    """submit(label, tasks, cancelled) -> outcomes for ``gearpair._native.study``
+    and ``gearpair._native.sweep``; `progress` is None or a callable
+    progress(label, done, total), called as each task finishes."""
 
-    def __init__(self, client, progress=True, what="tasks"):
+    def __init__(self, client, progress=None):
         from distributed import Client
 
         if not isinstance(client, Client):
-            raise TypeError(f"client: a dask.distributed.Client, not {type(client).__name__}")
+            raise TypeError(f"client takes a dask.distributed.Client, not {type(client).__name__} {client!r}")
         self.client = client
-        if progress is True:
-            self.progress = _Line(what)
-        elif progress is False or progress is None:
-            self.progress = None
-        elif callable(progress):
-            self.progress = progress
-        else:
-            raise TypeError("progress: True, False or a callable")
+        self.progress = progress
 
     def __call__(self, label, tasks, cancelled=lambda: False):
         """Runs `tasks` on the cluster and returns their outcomes in order;

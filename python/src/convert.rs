@@ -4,6 +4,7 @@
 //! numpy arrays.
 
 use crate::error::Error;
+use crate::settings::given;
 use gearpair::core::registry::{self, Causality, Key, Kind, Var};
 use gearpair::core::{Model, ParamSet};
 use gearpair_study::paramfile::{apply_value, InputError, Value};
@@ -16,7 +17,7 @@ use gearpair_study::{Case, CaseResult, StudyResult};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyInt, PyList};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
 
 /// The name a registry kind has in Python's listings.
 pub fn kind_name(k: Kind) -> &'static str {
@@ -61,26 +62,48 @@ pub fn params_dict<'py>(py: Python<'py>, p: &ParamSet) -> PyResult<Bound<'py, Py
 /// `base` with the values of the dict `params` ({name: number or bool}),
 /// each through the registry as `--set` does, then checked as a whole by
 /// building the model, which is returned with them.
-pub fn param_set(base: ParamSet, params: Option<&Bound<'_, PyDict>>) -> Result<(ParamSet, Model), Error> {
+pub fn param_set(base: ParamSet, params: Option<&Bound<'_, PyAny>>) -> Result<(ParamSet, Model), Error> {
     let mut p = base;
     if let Some(params) = params {
+        let params = params.cast::<PyDict>().map_err(|_| Error::Type {
+            what: "params".into(),
+            wanted: "a dict {name: value}",
+            detail: format!(" (gearpair.parameters() lists the names), not {}", given(params)),
+        })?;
         for (k, v) in params.iter() {
             let name: String = k.extract().map_err(|_| Error::Type {
-                what: format!("params key {k}"),
-                wanted: "parameter names are strings (gearpair.parameters() lists them)",
+                what: "params".into(),
+                wanted: "parameter names as strings",
+                detail: format!(" (gearpair.parameters() lists them), not {}", given(&k)),
             })?;
             let origin = format!("params['{name}']");
+            if registry::by_name(&name).filter(|v| v.causality == Causality::Parameter).is_none() {
+                let hint = did_you_mean(&name, registry::parameters().map(|v| v.name));
+                return Err(Error::UnknownParam { origin, name, hint });
+            }
             let value = if let Ok(b) = v.cast::<PyBool>() {
                 Value::Boolean(b.is_true())
             } else if v.is_instance_of::<PyInt>() {
                 match v.extract::<i64>() {
                     Ok(i) => Value::Integer(i),
-                    Err(_) => Value::Float(v.extract::<f64>().map_err(|_| Error::Type { what: origin.clone(), wanted: "a number" })?),
+                    Err(_) => Value::Float(v.extract::<f64>().map_err(|_| Error::Type {
+                        what: origin.clone(),
+                        wanted: "a number",
+                        detail: format!(", not {}", given(&v)),
+                    })?),
                 }
-            } else if let Ok(x) = v.extract::<f64>() {
-                Value::Float(x)
+            } else if v.is_instance_of::<PyFloat>() {
+                Value::Float(v.extract::<f64>().map_err(|_| Error::Type {
+                    what: origin.clone(),
+                    wanted: "a number",
+                    detail: String::new(),
+                })?)
             } else {
-                return Err(Error::Type { what: origin, wanted: "a number or a bool" });
+                return Err(Error::Type {
+                    what: origin,
+                    wanted: "a number or a bool",
+                    detail: format!(" (gearpair.parameters() gives its unit and bounds), not {}", given(&v)),
+                });
             };
             apply_value(&mut p, &origin, &name, &value)?;
         }
@@ -94,31 +117,50 @@ fn numbers(what: &str, obj: &Bound<'_, PyAny>) -> Result<Vec<f64>, Error> {
     if let Ok(a) = obj.extract::<PyReadonlyArray1<'_, f64>>() {
         return Ok(a.as_array().to_vec());
     }
-    obj.extract::<Vec<f64>>().map_err(|_| Error::Type { what: what.to_string(), wanted: "a 1-D sequence of numbers" })
+    obj.extract::<Vec<f64>>().map_err(|_| Error::Type {
+        what: what.to_string(),
+        wanted: "a 1-D sequence of numbers",
+        detail: format!(", not {}", given(obj)),
+    })
 }
 
 /// The registry input called `name`.
 fn input_var(name: &str) -> Result<&'static Var, Error> {
     simulate::inputs().find(|v| v.name == name).ok_or_else(|| Error::UnknownInput {
         name: name.to_string(),
+        hint: did_you_mean(name, simulate::inputs().map(|v| v.name)),
         list: simulate::inputs().map(|v| v.name).collect::<Vec<_>>().join(", "),
     })
 }
 
 /// The courses of the dict `inputs` ({name: number or (times, values)}).
-pub fn signals(inputs: Option<&Bound<'_, PyDict>>) -> Result<Vec<(&'static Var, Signal)>, Error> {
+pub fn signals(inputs: Option<&Bound<'_, PyAny>>) -> Result<Vec<(&'static Var, Signal)>, Error> {
     let mut out = Vec::new();
     let Some(inputs) = inputs else { return Ok(out) };
+    let inputs = inputs.cast::<PyDict>().map_err(|_| Error::Type {
+        what: "inputs".into(),
+        wanted: "a dict {name: value or (times, values)}",
+        detail: format!(" (gearpair.inputs() lists the names), not {}", given(inputs)),
+    })?;
     for (k, v) in inputs.iter() {
-        let name: String = k.extract().map_err(|_| Error::Type { what: format!("inputs key {k}"), wanted: "input names are strings" })?;
+        let name: String = k.extract().map_err(|_| Error::Type {
+            what: "inputs".into(),
+            wanted: "input names as strings",
+            detail: format!(" (gearpair.inputs() lists them), not {}", given(&k)),
+        })?;
         let var = input_var(&name)?;
         let what = format!("inputs['{name}']");
-        let signal = if let Ok(x) = v.extract::<f64>() {
+        let signal = if (v.is_instance_of::<PyFloat>() || v.is_instance_of::<PyInt>()) && !v.is_instance_of::<PyBool>() {
+            let x = v.extract::<f64>().map_err(|_| Error::Type { what: what.clone(), wanted: "a number", detail: String::new() })?;
             Signal::Constant(x)
         } else {
             let pair = v.len().ok().filter(|&n| n == 2).map(|_| (v.get_item(0), v.get_item(1)));
             let Some((Ok(t), Ok(x))) = pair else {
-                return Err(Error::Type { what, wanted: "a number or a pair (times, values) of 1-D sequences" });
+                return Err(Error::Type {
+                    what,
+                    wanted: "a number or a pair (times, values) of 1-D sequences",
+                    detail: format!(", not {}", given(&v)),
+                });
             };
             let t = numbers(&format!("{what} times"), &t)?;
             let x = numbers(&format!("{what} values"), &x)?;
@@ -138,13 +180,57 @@ pub fn schedule(defaults: gearpair::core::Inputs, given: Vec<(&'static Var, Sign
     Ok(s)
 }
 
-/// The outputs named in `names` (all, in registry order, for None).
-pub fn chosen_outputs(names: Option<Vec<String>>) -> Result<Vec<&'static Var>, Error> {
+/// The outputs named in `names`: one name or a list of names (all, in
+/// registry order, for None).
+pub fn chosen_outputs(names: Option<&Bound<'_, PyAny>>) -> Result<Vec<&'static Var>, Error> {
     let all = || registry::of(Causality::Output);
-    match names {
-        None => Ok(all().collect()),
-        Some(names) => names.iter().map(|n| all().find(|v| v.name == n).ok_or_else(|| Error::UnknownOutput(n.clone()))).collect(),
+    let Some(names) = names else { return Ok(all().collect()) };
+    let wrong = || Error::Type {
+        what: "outputs".into(),
+        wanted: "an output name or a list of them",
+        detail: format!(" (gearpair.outputs() lists them), not {}", given(names)),
+    };
+    let names: Vec<String> = if names.is_instance_of::<PyString>() {
+        vec![names.extract().map_err(|_| wrong())?]
+    } else {
+        names.extract().map_err(|_| wrong())?
+    };
+    names
+        .iter()
+        .map(|n| {
+            all()
+                .find(|v| v.name == n)
+                .ok_or_else(|| Error::UnknownOutput { name: n.clone(), hint: did_you_mean(n, all().map(|v| v.name)) })
+        })
+        .collect()
+}
+
+/// Edit distance (insertions, deletions, substitutions) between `a` and `b`.
+fn edits(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let next = (prev + usize::from(ca != cb)).min(row[j] + 1).min(row[j + 1] + 1);
+            prev = row[j + 1];
+            row[j + 1] = next;
+        }
     }
+    row[b.len()]
+}
+
+/// "; did you mean 'x'?" for the candidate nearest `name` when it is near
+/// (at most a third of its letters, and 3, edited), else "".
+pub fn did_you_mean<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> String {
+    let limit = (name.chars().count() / 3).clamp(1, 3);
+    candidates
+        .map(|c| (edits(name, c), c))
+        .filter(|&(d, _)| d <= limit)
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, c)| format!("; did you mean '{c}'?"))
+        .unwrap_or_default()
 }
 
 fn array<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
@@ -280,8 +366,10 @@ pub fn study_dict<'py>(py: Python<'py>, r: &StudyResult) -> PyResult<Bound<'py, 
     settings.set_item("discard", r.run.t_discard)?;
     settings.set_item("interval", r.run.dt_sample)?;
     settings.set_item("nperseg", r.run.nperseg)?;
-    settings.set_item("calibration", cfg.calibrate)?;
-    settings.set_item("ablation", cfg.friction_ablation)?;
+    // What ran: asked for and possible (the calibration needs cases A, B
+    // and C, the ablation A and C).
+    settings.set_item("calibration", r.calibrated.is_some())?;
+    settings.set_item("ablation", !r.friction_ablation.is_empty())?;
     settings.set_item("params", params_dict(py, &r.param_set())?)?;
     d.set_item("settings", settings)?;
     d.set_item("wall_time_s", r.wall)?;

@@ -32,12 +32,21 @@ pub enum Error {
     Case(#[from] UnknownCase),
     #[error(transparent)]
     Choice(#[from] UnknownChoice),
-    #[error("outputs: unknown output '{0}' (gearpair.outputs() lists them)")]
-    UnknownOutput(String),
-    #[error("inputs: unknown input '{name}'; the inputs are {list}")]
-    UnknownInput { name: String, list: String },
-    #[error("{what}: {wanted}")]
-    Type { what: String, wanted: &'static str },
+    #[error("outputs: unknown output '{name}'{hint} (gearpair.outputs() lists them)")]
+    UnknownOutput { name: String, hint: String },
+    #[error("inputs: unknown input '{name}'{hint} (the inputs are {list})")]
+    UnknownInput { name: String, hint: String, list: String },
+    #[error("{origin}: unknown parameter '{name}'{hint} (gearpair.parameters() lists them)")]
+    UnknownParam { origin: String, name: String, hint: String },
+    /// A value of the wrong type: what it is (the keyword), what it takes, what was given.
+    #[error("{what} takes {wanted}{detail}")]
+    Type { what: String, wanted: &'static str, detail: String },
+    /// A whole number out of its range.
+    #[error("{what} takes {wanted}{detail}")]
+    Range { what: String, wanted: &'static str, detail: String },
+    /// An exception raised by a Python callable the run called (progress).
+    #[error("{0}")]
+    Python(pyo3::PyErr),
     #[error("params['seed']: the study runs seeds seed, seed + 1, ...: give the first as study(seed=...)")]
     StudySeed,
     #[error("simulation stopped: {0}")]
@@ -53,6 +62,7 @@ impl From<Error> for PyErr {
         let msg = e.to_string();
         match e {
             Error::Type { .. } => PyTypeError::new_err(msg),
+            Error::Python(e) => e,
             Error::Memory { .. } => PyMemoryError::new_err(msg),
             Error::Cancelled => PyKeyboardInterrupt::new_err(msg),
             Error::Study(s) if s.is_cancelled() => PyKeyboardInterrupt::new_err(msg),

@@ -43,7 +43,7 @@ use gearpair_study::{config, Local, StudyConfig, StudyKey, StudyResult, StudySet
 use interrupt::interruptible;
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyBytes, PyDict, PyList};
+use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList};
 use runner::{LocalReporting, Raised, Submit};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -112,7 +112,7 @@ fn run_simulation(
     given: Vec<(&'static Var, Signal)>,
     duration: f64,
     interval: f64,
-    cancel: &dyn Cancel,
+    (cancel, progress): (&dyn Cancel, Option<Py<PyAny>>),
 ) -> Result<Columns, Error> {
     let given_value = |k: Key| given.iter().find(|(v, _)| v.key == k).map(|(_, s)| s.at(0.0).0);
     let t_in = finite("inputs['T_in']", given_value(Key::TIn).unwrap_or(T_IN_RATED))?;
@@ -140,7 +140,18 @@ fn run_simulation(
         };
         cols.push((v, col));
     }
+    let report = |done: usize| -> Result<(), Error> {
+        match &progress {
+            Some(f) => Python::attach(|py| f.call1(py, ("simulate", done, n)).map(drop)).map_err(Error::Python),
+            None => Ok(()),
+        }
+    };
+    let mut last = std::time::Instant::now();
     while let Some(o) = rows.next_until(cancel) {
+        if progress.is_some() && time.len() % 256 == 0 && last.elapsed().as_secs_f64() >= PROGRESS_EVERY {
+            report(time.len())?;
+            last = std::time::Instant::now();
+        }
         let o = o.map_err(|h| match h {
             Halt::Sim(e) => Error::Stopped(e),
             Halt::Cancelled => Error::Cancelled,
@@ -154,18 +165,48 @@ fn run_simulation(
             }
         }
     }
+    report(time.len())?;
     Ok(Columns { time, cols })
 }
 
+/// Wall time between two progress reports of `simulate` [s].
+const PROGRESS_EVERY: f64 = 0.2;
+
+/// A number of seconds given to `what` (an int or a float, not a bool or a string).
+fn seconds(what: &str, v: &Bound<'_, PyAny>) -> Result<f64, Error> {
+    let number = (v.is_instance_of::<PyFloat>() || v.is_instance_of::<PyInt>()) && !v.is_instance_of::<PyBool>();
+    let wrong =
+        || Error::Type { what: what.to_string(), wanted: "a number of seconds", detail: format!(" (> 0), not {}", settings::given(v)) };
+    if !number {
+        return Err(wrong());
+    }
+    v.extract::<f64>().map_err(|_| wrong())
+}
+
+/// The progress argument: a callable progress(label, done, total), or None.
+fn progress_callable(progress: Option<Bound<'_, PyAny>>) -> Result<Option<Py<PyAny>>, Error> {
+    match progress {
+        None => Ok(None),
+        Some(p) if p.is_none() => Ok(None),
+        Some(p) if p.is_callable() => Ok(Some(p.unbind())),
+        Some(p) => Err(Error::Type {
+            what: "progress".into(),
+            wanted: "a callable progress(label, done, total) or None",
+            detail: format!(", not {}", settings::given(&p)),
+        }),
+    }
+}
+
 /// One run of `duration` seconds from static equilibrium, sampled every
-/// `interval` seconds (rows at i * interval, i = 0..round(duration /
-/// interval)), exactly as `gearpair simulate` writes its CSV: the same
+/// `interval` seconds (rows at i * interval up to the duration, and a last
+/// row at the duration itself when it is no multiple of the interval),
+/// exactly as `gearpair simulate` writes its CSV: the same
 /// parameters and seed give bitwise the same numbers, and the FMU the same
 /// outputs.
 ///
 /// - params: {name: value} over the defaults (`gearpair.parameters()`),
 ///   the seed as params['seed']; each is checked as `--set` checks it.
-/// - outputs: names of outputs (default: all, `gearpair.outputs()`).
+/// - outputs: an output's name or a list of names (default: all, `gearpair.outputs()`).
 /// - inputs: {name: value or (times, values)}: a constant, or a time table
 ///   that is linear between its times, holds its first and last values
 ///   outside them and steps where a time appears twice. Not given: T_in =
@@ -173,24 +214,30 @@ fn run_simulation(
 ///   less the friction loss, omega_in = init.omega (as the command line).
 ///
 /// Returns {"time": array, name: array for each output}: float64 arrays,
-/// int32 for the Integer outputs. Integrates with the GIL released.
+/// int32 for the Integer outputs. Integrates with the GIL released, on a
+/// thread of its own that Ctrl-C stops (KeyboardInterrupt). progress: a
+/// callable progress("simulate", rows done, rows), called every 0.2 s.
 /// Raises ValueError for bad parameters, inputs or settings (the command
 /// line's messages) and RuntimeError when the run diverges.
 #[pyfunction]
-#[pyo3(signature = (duration, interval, params=None, outputs=None, inputs=None))]
+#[pyo3(signature = (duration, interval, params=None, outputs=None, inputs=None, progress=None))]
 fn simulate<'py>(
     py: Python<'py>,
-    duration: f64,
-    interval: f64,
-    params: Option<&Bound<'py, PyDict>>,
-    outputs: Option<Vec<String>>,
-    inputs: Option<&Bound<'py, PyDict>>,
+    duration: &Bound<'py, PyAny>,
+    interval: &Bound<'py, PyAny>,
+    params: Option<&Bound<'py, PyAny>>,
+    outputs: Option<&Bound<'py, PyAny>>,
+    inputs: Option<&Bound<'py, PyAny>>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let duration = seconds("duration", duration)?;
+    let interval = seconds("interval", interval)?;
     let (p, model) = param_set(ParamSet::DEFAULT, params)?;
     run_length((StudyKey::Duration.names(), duration), interval, p.params.h, Keyword).map_err(Error::from)?;
     let chosen = chosen_outputs(outputs)?;
     let given = signals(inputs)?;
-    let columns = interruptible(py, move |stop| run_simulation(p, model, chosen, given, duration, interval, &**stop))??;
+    let progress = progress_callable(progress)?;
+    let columns = interruptible(py, move |stop| run_simulation(p, model, chosen, given, duration, interval, (&**stop, progress)))??;
     let out = PyDict::new(py);
     out.set_item("time", PyArray1::from_vec(py, columns.time))?;
     for (v, col) in columns.cols {
@@ -204,8 +251,8 @@ fn simulate<'py>(
 
 /// The study's settings (from the keyword arguments), checked by the study
 /// crate as the command line's flags are (named by their keywords).
-fn study_config(params: Option<&Bound<'_, PyDict>>, settings: StudySettings) -> Result<StudyConfig, Error> {
-    if let Some(p) = params {
+fn study_config(params: Option<&Bound<'_, PyAny>>, settings: StudySettings) -> Result<StudyConfig, Error> {
+    if let Some(p) = params.and_then(|p| p.cast::<PyDict>().ok()) {
         if p.contains(Key::Seed.name()).unwrap_or(false) {
             return Err(Error::StudySeed);
         }
@@ -241,7 +288,7 @@ fn study_config(params: Option<&Bound<'_, PyDict>>, settings: StudySettings) -> 
 #[pyo3(signature = (*, params=None, progress=None, submit=None, out=None, command=None, **settings))]
 fn study<'py>(
     py: Python<'py>,
-    params: Option<&Bound<'py, PyDict>>,
+    params: Option<&Bound<'py, PyAny>>,
     progress: Option<Bound<'py, PyAny>>,
     submit: Option<Py<PyAny>>,
     out: Option<PathBuf>,
@@ -263,7 +310,14 @@ fn study<'py>(
             cfg.progress = false;
             Some(p.clone().unbind())
         }
-        Some(_) => return Err(Error::Type { what: "progress".into(), wanted: "True, False or a callable" }.into()),
+        Some(p) => {
+            return Err(Error::Type {
+                what: "progress".into(),
+                wanted: "True, False or a callable progress(label, done, total)",
+                detail: format!(", not {}", settings::given(p)),
+            }
+            .into())
+        }
     };
     let command = command.unwrap_or_else(|| "gearpair.study(...) (Python)".to_string());
     let (res, raised): (Result<StudyResult, _>, Raised) = interruptible(py, move |stop| match (submit, callback) {
@@ -301,6 +355,13 @@ fn run_task<'py>(py: Python<'py>, task: &[u8]) -> Bound<'py, PyBytes> {
     PyBytes::new(py, &outcome)
 }
 
+/// "; did you mean 'x'?" for the candidate nearest `name`, or "" (the
+/// package's messages for unknown names).
+#[pyfunction]
+fn did_you_mean(name: &str, candidates: Vec<String>) -> String {
+    convert::did_you_mean(name, candidates.iter().map(String::as_str))
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // numpy's C API now, at import: loaded later, by a call's first array,
@@ -311,6 +372,11 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SWEEP_DEFAULTS", settings::defaults::<gearpair_study::sweep::SweepSettings>(m.py())?)?;
     // The settings' names in messages: the command line's flag and the keyword here.
     m.add("SETTING_NAMES", all_names().iter().map(|n| (n.flag, n.keyword)).collect::<Vec<_>>())?;
+    let tables = PyDict::new(m.py());
+    tables.set_item("study", settings::rows::<StudySettings>(m.py())?)?;
+    tables.set_item("sweep", settings::rows::<gearpair_study::sweep::SweepSettings>(m.py())?)?;
+    m.add("SETTINGS", tables)?;
+    m.add_function(wrap_pyfunction!(did_you_mean, m)?)?;
     m.add_function(wrap_pyfunction!(parameters, m)?)?;
     m.add_function(wrap_pyfunction!(inputs, m)?)?;
     m.add_function(wrap_pyfunction!(outputs, m)?)?;

@@ -3,24 +3,29 @@
 //! row's, its value extracted as the row's kind says; the defaults are the
 //! rows' (the command line's).
 
+use crate::convert::did_you_mean;
 use crate::error::Error;
 use gearpair_study::registry::{Kind, Row, Table, Value};
-use gearpair_study::sweep::{Direction, Spacing};
+use gearpair_study::sweep::{Direction, Spacing, UnknownChoice};
 use gearpair_study::Case;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::str::FromStr;
 
 /// The settings of table `T` from the keyword arguments of `function`:
-/// an unknown keyword is a `TypeError`, as Python's own; `None` leaves a
-/// setting at its default (unset, for one that may be).
+/// an unknown keyword is a `TypeError`, as Python's own, with the nearest
+/// keyword; `None` leaves a setting at its default (unset, for one that may
+/// be).
 pub fn from_kwargs<T: Table>(function: &str, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<T> {
     let mut settings = T::default();
     for (k, v) in kwargs.map(|d| d.iter().collect::<Vec<_>>()).unwrap_or_default() {
         let keyword: String = k.extract()?;
         let Some(key) = T::key(&keyword) else {
-            return Err(PyTypeError::new_err(format!("{function}() got an unexpected keyword argument '{keyword}'")));
+            let hint = did_you_mean(&keyword, T::rows().iter().map(|r| r.name.keyword));
+            return Err(PyTypeError::new_err(format!(
+                "{function}() got an unexpected keyword argument '{keyword}'{hint} (help(gearpair.{function}) lists the settings)"
+            )));
         };
         if v.is_none() {
             continue;
@@ -31,37 +36,93 @@ pub fn from_kwargs<T: Table>(function: &str, kwargs: Option<&Bound<'_, PyDict>>)
     Ok(settings)
 }
 
-/// A `TypeError` named after the keyword, as PyO3 names an argument it cannot
-/// extract; other errors (OverflowError for a negative count) stay as they are.
-fn named(keyword: &str, e: PyErr) -> PyErr {
-    Python::attach(|py| {
-        if e.is_instance_of::<PyTypeError>(py) {
-            PyTypeError::new_err(format!("argument '{keyword}': {}", e.value(py)))
-        } else {
-            e
-        }
-    })
+/// What a value of `kind` is, in a message.
+fn wanted(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Count | Kind::Seed | Kind::OptionalSeed => "a whole number",
+        Kind::Real | Kind::OptionalReal => "a number",
+        Kind::Switch => "True or False",
+        Kind::Cases => "a case name or a list of them",
+        Kind::Reals => "a number or a list of numbers",
+        Kind::Spacing | Kind::Direction => "a name",
+    }
+}
+
+/// The `TypeError` for `v`, not a value of `row`: the keyword, what it
+/// takes (unit, allowed values) and what was given.
+fn wrong_type(row: &Row, v: &Bound<'_, PyAny>) -> PyErr {
+    Error::Type { what: row.name.keyword.to_string(), wanted: wanted(row.kind), detail: describe(row, v) }.into()
+}
+
+/// ", allowed: ...; got str '8'": the row's unit and allowed values, and the value given.
+fn describe(row: &Row, v: &Bound<'_, PyAny>) -> String {
+    let unit = if row.unit.is_empty() { String::new() } else { format!(" [{}]", row.unit) };
+    format!("{unit} ({}), not {}", row.allowed, given(v))
+}
+
+/// The value given, for a message: its type and its repr.
+pub fn given(v: &Bound<'_, PyAny>) -> String {
+    let ty = v.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "object".into());
+    let repr = v.repr().map(|r| r.to_string()).unwrap_or_default();
+    let repr: String = if repr.chars().count() > 40 { repr.chars().take(37).chain("...".chars()).collect() } else { repr };
+    format!("{ty} {repr}")
+}
+
+/// A whole number of the range of `T` (not a bool, not a float).
+fn whole<T: TryFrom<i128>>(row: &Row, v: &Bound<'_, PyAny>) -> PyResult<T> {
+    if v.is_instance_of::<PyBool>() || !v.is_instance_of::<PyInt>() {
+        return Err(wrong_type(row, v));
+    }
+    let n: i128 = v.extract().map_err(|_| wrong_type(row, v))?;
+    T::try_from(n)
+        .map_err(|_| Error::Range { what: row.name.keyword.to_string(), wanted: wanted(row.kind), detail: describe(row, v) }.into())
+}
+
+/// A number (an int or a float, not a bool or a string).
+fn real(row: &Row, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if v.is_instance_of::<PyBool>() || !(v.is_instance_of::<PyInt>() || v.is_instance_of::<PyFloat>()) {
+        return Err(wrong_type(row, v));
+    }
+    v.extract().map_err(|_| wrong_type(row, v))
+}
+
+/// One item (a str, a number) or a list or tuple of items.
+fn items<'py>(v: &Bound<'py, PyAny>) -> Vec<Bound<'py, PyAny>> {
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        v.try_iter().map(|it| it.filter_map(Result::ok).collect()).unwrap_or_default()
+    } else {
+        vec![v.clone()]
+    }
 }
 
 /// The value of `v` as the setting of `row`.
 fn value_of(row: &Row, v: &Bound<'_, PyAny>) -> PyResult<Value> {
-    let kw = row.name.keyword;
-    let wrap = |e: PyErr| named(kw, e);
-    let choice = |e| PyErr::from(Error::Choice(e));
-    Ok(match row.kind {
-        Kind::Count => Value::Count(v.extract().map_err(wrap)?),
-        Kind::Real => Value::Real(v.extract().map_err(wrap)?),
-        Kind::OptionalReal => Value::OptionalReal(Some(v.extract().map_err(wrap)?)),
-        Kind::Seed => Value::Seed(v.extract().map_err(wrap)?),
-        Kind::OptionalSeed => Value::OptionalSeed(Some(v.extract().map_err(wrap)?)),
-        Kind::Switch => Value::Switch(v.extract().map_err(wrap)?),
-        Kind::Cases => {
-            let names: Vec<String> = v.extract().map_err(wrap)?;
-            Value::Cases(names.iter().map(|c| Case::from_str(c)).collect::<Result<_, _>>().map_err(Error::from)?)
+    let text = |v: &Bound<'_, PyAny>| -> PyResult<String> {
+        if v.is_instance_of::<PyString>() {
+            v.extract()
+        } else {
+            Err(wrong_type(row, v))
         }
-        Kind::Reals => Value::Reals(v.extract().map_err(wrap)?),
-        Kind::Spacing => Value::Spacing(Spacing::from_str(&v.extract::<String>().map_err(wrap)?).map_err(choice)?),
-        Kind::Direction => Value::Direction(Direction::from_str(&v.extract::<String>().map_err(wrap)?).map_err(choice)?),
+    };
+    let choice = |e: UnknownChoice| PyErr::from(Error::Choice(e));
+    Ok(match row.kind {
+        Kind::Count => Value::Count(whole(row, v)?),
+        Kind::Real => Value::Real(real(row, v)?),
+        Kind::OptionalReal => Value::OptionalReal(Some(real(row, v)?)),
+        Kind::Seed => Value::Seed(whole(row, v)?),
+        Kind::OptionalSeed => Value::OptionalSeed(Some(whole(row, v)?)),
+        Kind::Switch => Value::Switch(v.cast::<PyBool>().map_err(|_| wrong_type(row, v))?.is_true()),
+        Kind::Cases => {
+            let mut cases = Vec::new();
+            for item in items(v) {
+                let name = text(&item).map_err(|_| wrong_type(row, v))?;
+                cases.push(Case::from_str(&name).map_err(Error::from)?);
+            }
+            Value::Cases(cases)
+        }
+        Kind::Reals => Value::Reals(items(v).iter().map(|x| real(row, x).map_err(|_| wrong_type(row, v))).collect::<PyResult<_>>()?),
+        Kind::Spacing => Value::Spacing(Spacing::from_str(&text(v)?).map_err(choice)?),
+        Kind::Direction => Value::Direction(Direction::from_str(&text(v)?).map_err(choice)?),
     })
 }
 
@@ -90,4 +151,25 @@ pub fn defaults<T: Table>(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         d.set_item(row.name.keyword, py_value(py, row, settings.get(k))?)?;
     }
     Ok(d)
+}
+
+/// The rows of table `T` (`SETTINGS["study"]`, `SETTINGS["sweep"]`): per
+/// setting its keyword, flag, type, default, unit, allowed values, what
+/// unset means and its doc.
+pub fn rows<T: Table>(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
+    let list = PyList::empty(py);
+    for &k in T::KEYS {
+        let row = T::row(k);
+        let d = PyDict::new(py);
+        d.set_item("keyword", row.name.keyword)?;
+        d.set_item("flag", row.name.flag)?;
+        d.set_item("type", row.kind.python())?;
+        d.set_item("default", py_value(py, row, (row.default)())?)?;
+        d.set_item("unit", row.unit)?;
+        d.set_item("allowed", row.allowed)?;
+        d.set_item("unset", row.unset)?;
+        d.set_item("doc", row.doc.trim())?;
+        list.append(d)?;
+    }
+    Ok(list)
 }

@@ -15,12 +15,13 @@ use gearpair_study::report::NoFigures;
 use gearpair_study::sweep::analysis::{column, SweepAnalysis, Values};
 use gearpair_study::sweep::linear::Modes;
 use gearpair_study::sweep::point::METRICS;
-use gearpair_study::sweep::{run_sweep_on, sweep_base_params, LocalSweep, SweepError, SweepResult, SweepSettings, SweepSpec};
+use gearpair_study::sweep::{run_sweep_on, sweep_base_params, LocalSweep, SweepResult, SweepSettings, SweepSpec};
 use gearpair_study::Naming;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
 use std::path::PathBuf;
+use std::sync::atomic::Ordering;
 use std::sync::Arc;
 
 /// How the sweep reports its progress.
@@ -36,7 +37,11 @@ fn progress_of(progress: Option<&Bound<'_, PyAny>>) -> Result<Progress, Error> {
         None => Ok(Progress::Bar(true)),
         Some(p) if p.is_instance_of::<PyBool>() => Ok(Progress::Bar(p.is_truthy().unwrap_or(false))),
         Some(p) if p.is_callable() => Ok(Progress::Call(p.clone().unbind())),
-        Some(_) => Err(Error::Type { what: "progress".into(), wanted: "True, False or a callable" }),
+        Some(p) => Err(Error::Type {
+            what: "progress".into(),
+            wanted: "True, False or a callable progress(label, done, total)",
+            detail: format!(", not {}", crate::settings::given(p)),
+        }),
     }
 }
 
@@ -57,11 +62,16 @@ fn run(py: Python<'_>, p: &ParamSet, mut spec: SweepSpec, progress: Progress, su
         }
         (None, Progress::Call(f)) => {
             spec.progress = false;
-            let after = |done: usize, total: usize| -> Result<(), SweepError> {
-                Python::attach(|py| f.call1(py, ("sweep", done, total)).map(drop))
-                    .map_err(|e| SweepError::Worker { message: raised.keep(e), user: false })
+            // After each speed of any run (speeds x directions x
+            // realisations in all); an exception stops the sweep as Ctrl-C
+            // does, and is raised.
+            let after = |done: usize, total: usize| {
+                if let Err(e) = Python::attach(|py| f.call1(py, ("sweep", done, total)).map(drop)) {
+                    raised.keep(e);
+                    stop.store(true, Ordering::Relaxed);
+                }
             };
-            let local = LocalSweep { progress: false, after_task: Some(&after), cancel: Some(&**stop), ..LocalSweep::default() };
+            let local = LocalSweep { progress: false, after_speed: Some(&after), cancel: Some(&**stop), ..LocalSweep::default() };
             run_sweep_on(&p.params, &spec, &local)
         }
     })?;
@@ -94,7 +104,7 @@ fn run(py: Python<'_>, p: &ParamSet, mut spec: SweepSpec, progress: Progress, su
 #[allow(clippy::too_many_arguments)] // the front end's own arguments, then the table's settings
 pub fn sweep<'py>(
     py: Python<'py>,
-    params: Option<&Bound<'py, PyDict>>,
+    params: Option<&Bound<'py, PyAny>>,
     linear_only: bool,
     progress: Option<Bound<'py, PyAny>>,
     submit: Option<Py<PyAny>>,

@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import signal
 import time
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -62,8 +63,8 @@ def bits(x) -> bytes:
 def assert_same(a, b, path="result", skip=("wall_time_s",)):
     """Two results (dicts, lists, tuples, arrays, numbers) are equal, every
     float to the bit; keys in `skip` are left aside."""
-    if isinstance(a, dict):
-        assert isinstance(b, dict) and list(a) == list(b), f"{path}: keys {list(a)} != {list(b)}"
+    if isinstance(a, Mapping):
+        assert isinstance(b, Mapping) and list(a) == list(b), f"{path}: keys {list(a)} != {list(b)}"
         for k in a:
             if k not in skip:
                 assert_same(a[k], b[k], f"{path}[{k!r}]", skip)

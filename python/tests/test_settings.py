@@ -35,5 +35,5 @@ def test_the_stub_lists_every_setting_with_its_default(name, defaults):
 def test_a_keyword_no_setting_has_is_a_type_error(fn):
     with pytest.raises(TypeError, match="got an unexpected keyword argument 'realisation'"):
         fn(progress=False, realisation=3)
-    with pytest.raises(TypeError, match="argument 'realisations'"):
+    with pytest.raises(TypeError, match="realisations takes a whole number"):
         fn(progress=False, realisations="many")

@@ -50,7 +50,7 @@ def test_simulate_is_bitwise_the_cli_csv(cli, tmp_path, seed, params, t_load):
         DURATION, INTERVAL, params={"seed": seed, **params}, inputs=None if t_load is None else {"T_load": t_load}
     )
     csv = cli_run(cli, tmp_path, seed, params, t_load)
-    assert list(py) == list(csv) == ["time"] + [o["name"] for o in gearpair.outputs()]
+    assert list(py.dtype.names) == list(csv) == ["time"] + [o["name"] for o in gearpair.outputs()]
     assert len(py["time"]) == N + 1
     for name, cells in csv.items():
         col = py[name]
@@ -74,6 +74,8 @@ def test_simulate_is_bitwise_the_fmu_through_fmpy(fmu, seed, params, t_load):
     )
     py = gearpair.simulate(DURATION, INTERVAL, params={"seed": seed, **params}, inputs=start)
     assert len(res) == len(py["time"]) == N + 1
+    # fmpy's structured array: time, then the outputs (fmpy orders them by type)
+    assert py.dtype.names[0] == res.dtype.names[0] == "time" and set(py.dtype.names) == set(res.dtype.names)
     for name in names:
         assert bits(py[name].astype(res[name].dtype)) == bits(res[name]), name
     # fmpy counts its own time (start + i interval); the FMU's grid time is within its tolerance.
@@ -138,7 +140,7 @@ def test_tables_take_effect_as_documented():
     a = gearpair.simulate(0.01, 1e-4, inputs={"T_load": 1800.0})
     b = gearpair.simulate(0.01, 1e-4, inputs={"T_load": ([0.0], [1800.0])})
     c = gearpair.simulate(0.01, 1e-4, inputs={"T_load": (np.array([0.0, 0.005]), np.array([1800.0, 1800.0]))})
-    for name in a:
+    for name in a.dtype.names:
         assert bits(a[name]) == bits(b[name]) == bits(c[name]), name
 
 
@@ -177,7 +179,7 @@ def cli_error(cli, *args):
 
 @pytest.mark.parametrize(
     "name,value",
-    [("pinion.z", 5), ("pinion.z", 31.5), ("solver.h", 1.0), ("no.such", 1), ("T_in", 3.0), ("friction.sigma", float("inf"))],
+    [("pinion.z", 5), ("pinion.z", 31.5), ("solver.h", 1.0), ("friction.sigma", float("inf"))],
 )
 def test_a_bad_parameter_raises_value_error_with_the_clis_message(cli, name, value):
     with pytest.raises(ValueError) as e:
@@ -220,14 +222,14 @@ def test_bad_settings_raise_value_error_with_the_clis_message(cli, kw):
     "kw,exc,text",
     [
         ({"outputs": ["mesh.nope"]}, ValueError, "unknown output 'mesh.nope'"),
-        ({"outputs": "mesh.dte"}, TypeError, ""),
-        ({"inputs": {"T_out": 1.0}}, ValueError, "unknown input 'T_out'; the inputs are T_in, T_load, omega_in"),
+        ({"outputs": 3}, TypeError, "outputs takes an output name or a list of them"),
+        ({"inputs": {"T_out": 1.0}}, ValueError, "unknown input 'T_out' (the inputs are T_in, T_load, omega_in)"),
         ({"inputs": {"T_load": ([0.0, 1.0], [1.0])}}, ValueError, "2 times and 1 values"),
         ({"inputs": {"T_load": ([0.2, 0.1], [1.0, 2.0])}}, ValueError, "times must not decrease"),
         ({"inputs": {"T_load": float("nan")}}, ValueError, "not finite"),
         ({"inputs": {"T_load": "much"}}, TypeError, "a number or a pair"),
         ({"params": {"te.random": "yes"}}, TypeError, "params['te.random']"),
-        ({"params": {1: 2.0}}, TypeError, "parameter names are strings"),
+        ({"params": {1: 2.0}}, TypeError, "params takes parameter names as strings"),
     ],
 )
 def test_bad_input_raises_and_never_panics(kw, exc, text):

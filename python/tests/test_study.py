@@ -139,7 +139,7 @@ def test_bad_study_parameters_and_cases_raise_value_error(cli):
         gearpair.study(params={"seed": 3})
     with pytest.raises(TypeError, match="progress"):
         gearpair.study(progress="yes")
-    with pytest.raises(TypeError, match="client: a dask.distributed.Client, not object"):
+    with pytest.raises(TypeError, match="client takes a dask.distributed.Client, not object"):
         gearpair.study(client=object())
 
 

@@ -166,5 +166,5 @@ def test_bad_sweep_names_and_types_raise_value_and_type_errors(cli):
     assert str(e.value).split(": ", 1)[1] == cli_sweep_error(cli, "--set", "pinion.z=5").split(": ", 1)[1]
     with pytest.raises(TypeError, match="progress"):
         gearpair.sweep(progress="yes")
-    with pytest.raises(TypeError, match="client: a dask.distributed.Client, not int"):
+    with pytest.raises(TypeError, match="client takes a dask.distributed.Client, not int"):
         gearpair.sweep(client=42)

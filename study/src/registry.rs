@@ -51,8 +51,8 @@ impl Kind {
             Kind::OptionalReal => "float | None",
             Kind::OptionalSeed => "int | None",
             Kind::Switch => "bool",
-            Kind::Cases => "list[str]",
-            Kind::Reals => "list[float]",
+            Kind::Cases => "str | list[str]",
+            Kind::Reals => "float | list[float]",
             Kind::Spacing | Kind::Direction => "str",
         }
     }
@@ -400,36 +400,225 @@ pub fn markdown() -> String {
     )
 }
 
-/// The keyword parameters of `rows` in a Python signature, with their
-/// types and defaults.
-fn python_parameters(rows: &[Row]) -> String {
-    rows.iter().map(|r| format!("    {}: {} = {},\n", r.name.keyword, r.kind.python(), r.python_default())).collect()
+/// A front end's own keyword of `gearpair.study` or `gearpair.sweep`
+/// (beside the table's settings): its annotation, default and doc.
+struct Front {
+    keyword: &'static str,
+    annotation: &'static str,
+    default: &'static str,
+    doc: &'static str,
+}
+
+const CLIENT: Front = Front {
+    keyword: "client",
+    annotation: "Any",
+    default: "None",
+    doc: "A ``dask.distributed.Client``: each task (a realisation, a sweep leg or speed) runs on the cluster's workers \
+          (``pip install \"gearpair[dask]\"``); the figures are bitwise those of the local run. None: every core here.",
+};
+const PROGRESS: Front = Front {
+    keyword: "progress",
+    annotation: "Progress",
+    default: "True",
+    doc: "True: a progress bar (``tqdm.auto`` when installed, so it shows in Jupyter; else a line on stderr); \
+          False: none; or a callable ``progress(label, done, total)``, called after each task.",
+};
+const PARAMS: Front = Front {
+    keyword: "params",
+    annotation: "Mapping[str, float | int | bool] | None",
+    default: "None",
+    doc: "Model parameters {name: value} in SI units over the base parameters, each checked against its bounds; \
+          ``gearpair.parameters()`` lists the names, units, defaults and bounds.",
+};
+const OUT: Front = Front {
+    keyword: "out",
+    annotation: "str | PathLike[str] | None",
+    default: "None",
+    doc: "A folder for the command line's report files (written only when the run completes).",
+};
+const COMMAND: Front = Front {
+    keyword: "command",
+    annotation: "str | None",
+    default: "None",
+    doc: "The command the report names as its origin (default: this call).",
+};
+const LINEAR_ONLY: Front = Front {
+    keyword: "linear_only",
+    annotation: "bool",
+    default: "False",
+    doc: "ISO 6336-1's resonance speed and the linear modes alone, no run.",
+};
+
+/// One of the package's run functions: its name, summary, front-end
+/// keywords (before and after the table's) and its table.
+struct PyFunction {
+    name: &'static str,
+    summary: &'static str,
+    before: &'static [Front],
+    rows: &'static [Row],
+    after: &'static [Front],
+    returns: &'static str,
+}
+
+fn py_functions() -> [PyFunction; 2] {
+    [
+        PyFunction {
+            name: "study",
+            summary: "The paper's Monte Carlo study (cases A-D, Tables 3-5) as ``gearpair study`` runs it.",
+            before: &[CLIENT, PROGRESS, PARAMS],
+            rows: crate::StudySettings::rows(),
+            after: &[OUT, COMMAND],
+            returns: "StudyResult",
+        },
+        PyFunction {
+            name: "sweep",
+            summary: "The speed sweep (run-up and run-down through the mesh resonance) as ``gearpair sweep`` runs it.",
+            before: &[CLIENT, PROGRESS, PARAMS],
+            rows: crate::sweep::SweepSettings::rows(),
+            after: &[LINEAR_ONLY, OUT, COMMAND],
+            returns: "SweepResult",
+        },
+    ]
+}
+
+/// A row's doc for Python: the flags named by their keywords, a switch's
+/// doc (written for its `--no-` flag) as what False does.
+fn python_doc(r: &Row) -> String {
+    let mut names = all_names();
+    names.sort_by_key(|n| std::cmp::Reverse(n.flag.len()));
+    let mut doc = r.doc.trim().to_string();
+    for n in names {
+        doc = doc.replace(n.flag, &format!("``{}``", n.keyword));
+    }
+    if r.kind == Kind::Switch {
+        let mut c = doc.chars();
+        let lower = c.next().map(|f| f.to_lowercase().chain(c).collect::<String>()).unwrap_or_default();
+        doc = format!("False: {lower}");
+    }
+    doc
+}
+
+/// A docstring line (indented four) wrapped at 88 columns.
+fn wrap(text: &str, indent: &str) -> String {
+    let mut out = String::new();
+    let mut line = String::new();
+    for w in text.split_whitespace() {
+        if !line.is_empty() && indent.len() + line.len() + 1 + w.len() > 88 {
+            let _ = writeln!(out, "{indent}{line}");
+            line.clear();
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(w);
+    }
+    if !line.is_empty() {
+        let _ = writeln!(out, "{indent}{line}");
+    }
+    out
+}
+
+/// The signature of `f` (from `def` to the return annotation).
+fn py_signature(f: &PyFunction) -> String {
+    let mut s = format!("def {}(\n    *,\n", f.name);
+    let front = |s: &mut String, fr: &[Front]| {
+        for a in fr {
+            let _ = writeln!(s, "    {}: {} = {},", a.keyword, a.annotation, a.default);
+        }
+    };
+    front(&mut s, f.before);
+    for r in f.rows {
+        let _ = writeln!(s, "    {}: {} = {},", r.name.keyword, r.kind.python(), r.python_default());
+    }
+    front(&mut s, f.after);
+    let _ = write!(s, ") -> {}:", f.returns);
+    s
+}
+
+/// The docstring of `f`: every keyword with its type, default, unit (SI)
+/// and what is allowed.
+fn py_docstring(f: &PyFunction) -> String {
+    let mut s = format!("    \"\"\"{}\n\n    Parameters\n    ----------\n", f.summary);
+    let front = |s: &mut String, fr: &[Front]| {
+        for a in fr {
+            let _ = writeln!(s, "    {} : {}, default {}", a.keyword, a.annotation, a.default);
+            s.push_str(&wrap(a.doc, "        "));
+        }
+    };
+    front(&mut s, f.before);
+    for r in f.rows {
+        let unit = if r.unit.is_empty() { String::new() } else { format!(", unit {}", r.unit) };
+        let _ = writeln!(s, "    {} : {}, default {}{unit}", r.name.keyword, r.kind.python(), r.python_default());
+        let unset = if r.unset.is_empty() { String::new() } else { format!(" None: {}.", r.unset) };
+        s.push_str(&wrap(&format!("{}. Allowed: {}.{unset}", python_doc(r), r.allowed), "        "));
+    }
+    front(&mut s, f.after);
+    let _ = write!(
+        s,
+        "\n    Returns\n    -------\n    {}\n        The figures, SI units (see its attributes); ``.to_pandas()`` for a table.\n    \"\"\"\n",
+        f.returns
+    );
+    s
+}
+
+const GENERATED: &str = "# Generated from the settings tables of the study crate (study/src/registry.rs);\n\
+                         # rewrite with: GEARPAIR_WRITE_DOCS=1 cargo test -p gearpair-study --test settings_docs\n";
+
+/// python/gearpair/_api.py: `study` and `sweep` with one keyword per
+/// setting (type, default, unit in the docstring), calling the package's
+/// runner (python/gearpair/_run.py) with the settings by keyword.
+pub fn python_api() -> String {
+    let mut s = format!(
+        "{GENERATED}\"\"\"``gearpair.study`` and ``gearpair.sweep``: one keyword per setting of the\n\
+         study crate's tables (docs/settings.md), each documented with its unit.\"\"\"\n\
+         from __future__ import annotations\n\n\
+         from collections.abc import Mapping\n\
+         from os import PathLike\n\
+         from typing import Any\n\n\
+         from . import _run\n\
+         from ._run import Progress\n\
+         from ._results import StudyResult, SweepResult\n\n\
+         __all__ = [\"study\", \"sweep\"]\n"
+    );
+    for f in py_functions() {
+        let _ = write!(s, "\n\n{}\n{}", py_signature(&f), py_docstring(&f));
+        let front = |fr: &[Front]| fr.iter().map(|a| format!("{0}={0}", a.keyword)).collect::<Vec<_>>().join(", ");
+        let settings: Vec<String> = f.rows.iter().map(|r| format!("{0}={0}", r.name.keyword)).collect();
+        let _ = writeln!(
+            s,
+            "    return _run.{}(\n        {},\n        {},\n        settings=dict({}),\n    )",
+            f.name,
+            front(f.before),
+            front(f.after),
+            settings.join(", ")
+        );
+    }
+    s
 }
 
 /// python/gearpair/__init__.pyi: the package's functions with explicit
-/// keyword parameters, the settings from the tables.
+/// keyword parameters, the settings from the tables (as python/gearpair/_api.py).
 pub fn pyi() -> String {
-    format!(
-        "# Generated from the settings tables of the study crate (study/src/registry.rs);\n\
-         # rewrite with: GEARPAIR_WRITE_DOCS=1 cargo test -p gearpair-study --test settings_docs\n\
-         from collections.abc import Callable\n\
+    let mut s = format!(
+        "{GENERATED}from collections.abc import Callable, Mapping, Sequence\n\
          from os import PathLike\n\
-         from typing import Any\n\n\
+         from typing import Any, Union\n\n\
+         import numpy as np\n\
+         import numpy.typing as npt\n\n\
+         from ._results import StudyResult as StudyResult, SweepResult as SweepResult\n\n\
          __version__: str\n\n\
+         Progress = Union[bool, Callable[[str, int, int], object]]\n\n\
          def parameters() -> list[dict[str, Any]]: ...\n\
          def inputs() -> list[dict[str, Any]]: ...\n\
          def outputs() -> list[dict[str, Any]]: ...\n\
-         def simulate(\n    duration: float,\n    interval: float,\n    params: dict[str, float | int | bool] | None = None,\n    \
-         outputs: list[str] | None = None,\n    inputs: dict[str, Any] | None = None,\n) -> dict[str, Any]: ...\n\
-         def study(\n    *,\n    client: Any = None,\n    progress: bool | Callable[[str, int, int], object] = True,\n    \
-         params: dict[str, float | int | bool] | None = None,\n{}    out: str | PathLike[str] | None = None,\n    command: str | None = None,\n\
-         ) -> dict[str, Any]: ...\n\
-         def sweep(\n    *,\n    client: Any = None,\n    progress: bool | Callable[[str, int, int], object] = True,\n    \
-         params: dict[str, float | int | bool] | None = None,\n{}    linear_only: bool = False,\n    out: str | PathLike[str] | None = None,\n    \
-         command: str | None = None,\n) -> dict[str, Any]: ...\n",
-        python_parameters(crate::StudySettings::rows()),
-        python_parameters(crate::sweep::SweepSettings::rows())
-    )
+         def simulate(\n    duration: float,\n    interval: float,\n    params: Mapping[str, float | int | bool] | None = None,\n    \
+         outputs: str | Sequence[str] | None = None,\n    inputs: Mapping[str, Any] | None = None,\n    progress: Progress = False,\n\
+         ) -> npt.NDArray[np.void]: ...\n"
+    );
+    for f in py_functions() {
+        let _ = writeln!(s, "{} ...", py_signature(&f));
+    }
+    s
 }
 
 #[cfg(test)]

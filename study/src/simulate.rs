@@ -179,19 +179,29 @@ impl Schedule {
     }
 }
 
-/// Number of output intervals of a run of `duration` sampled every
-/// `interval` [s] (there is one row more).
-pub fn intervals(duration: f64, interval: f64) -> usize {
-    (duration / interval).round() as usize
+/// The output grid of a run of `duration` sampled every `interval` [s]:
+/// the whole intervals n within the duration (a duration within 1e-9
+/// intervals of a multiple is that multiple), and whether a last row at
+/// `duration` itself follows row n (a duration that is no multiple).
+pub fn intervals(duration: f64, interval: f64) -> (usize, bool) {
+    let r = duration / interval;
+    if (r - r.round()).abs() <= 1e-9 * r.max(1.0) {
+        (r.round() as usize, false)
+    } else {
+        (r.floor() as usize, true)
+    }
 }
 
 /// A run from static equilibrium, yielding the outputs at t_i = i interval
-/// for i = 0..=n; an error ends it.
+/// for i = 0..=n, then at the duration itself when it is no multiple of
+/// the interval (the duration is honoured exactly); an error ends it.
 pub struct Rows {
     sim: Simulation,
     schedule: Schedule,
     interval: f64,
     n: usize,
+    /// The time of the last row when the duration is no multiple of the interval.
+    tail: Option<f64>,
     i: usize,
     breaks: Vec<f64>,
     next_break: usize,
@@ -208,14 +218,15 @@ impl Rows {
         if du != Inputs::default() {
             sim.set_input_ramp(u, du)?;
         }
-        let n = intervals(duration, interval);
-        let breaks = schedule.breaks(n as f64 * interval);
-        Ok(Rows { sim, schedule, interval, n, i: 0, breaks, next_break: 0, failed: false })
+        let (n, tail) = intervals(duration, interval);
+        let tail = tail.then_some(duration);
+        let breaks = schedule.breaks(tail.unwrap_or(n as f64 * interval));
+        Ok(Rows { sim, schedule, interval, n, tail, i: 0, breaks, next_break: 0, failed: false })
     }
 
-    /// Rows in all (n + 1).
+    /// Rows in all (n + 1, and the last at the duration).
     pub fn rows(&self) -> usize {
-        self.n + 1
+        self.n + 1 + usize::from(self.tail.is_some())
     }
 
     fn advance(&mut self, t_out: f64, cancel: &dyn Cancel) -> Result<Outputs, Halt> {
@@ -235,7 +246,7 @@ impl Rows {
     /// The next row, as [`Iterator::next`], stopped with [`Halt::Cancelled`]
     /// when `cancel` is set (polled every [`cancel::POLL_STEPS`] grid steps).
     pub fn next_until(&mut self, cancel: &dyn Cancel) -> Option<Result<Outputs, Halt>> {
-        if self.failed || self.i > self.n {
+        if self.failed || self.i >= self.rows() {
             return None;
         }
         let i = self.i;
@@ -243,7 +254,11 @@ impl Rows {
         if i == 0 {
             return Some(Ok(self.sim.outputs()));
         }
-        let r = self.advance(i as f64 * self.interval, cancel);
+        let t = match self.tail {
+            Some(end) if i > self.n => end,
+            _ => i as f64 * self.interval,
+        };
+        let r = self.advance(t, cancel);
         self.failed = r.is_err();
         Some(r)
     }
@@ -266,6 +281,22 @@ impl Iterator for Rows {
 mod tests {
     use super::*;
     use gearpair::core::{ParamSet, T_IN_RATED};
+
+    #[test]
+    fn the_duration_is_honoured_exactly() {
+        let p = ParamSet::DEFAULT;
+        let model = Arc::new(Model::new(&p.params).unwrap());
+        let u = Inputs { t_in: T_IN_RATED, t_load: 0.0, omega_in: p.params.omega0 };
+        let times = |duration: f64| -> Vec<f64> {
+            Rows::new(Arc::clone(&model), p.seed, Schedule::constant(u), duration, 1e-3).unwrap().map(|o| o.unwrap().t).collect()
+        };
+        let t = times(0.0105);
+        assert_eq!(t.len(), 12);
+        assert!((t[10] - 0.010).abs() < 1e-12 && (t[11] - 0.0105).abs() < 1e-12, "{t:?}");
+        let t = times(0.01);
+        assert_eq!(t.len(), 11);
+        assert!((t[10] - 0.010).abs() < 1e-12, "{t:?}");
+    }
 
     #[test]
     fn tables_interpolate_hold_and_step() {

@@ -1,8 +1,9 @@
 //! The generated copies of the settings tables stay equal to the tables
 //! (study/src/registry.rs): docs/settings.md and the Python package's stub
-//! python/gearpair/__init__.pyi. `GEARPAIR_WRITE_DOCS=1` rewrites them.
+//! python/gearpair/__init__.pyi and the signatures of `gearpair.study` and
+//! `gearpair.sweep` (python/gearpair/_api.py). `GEARPAIR_WRITE_DOCS=1` rewrites them.
 
-use gearpair_study::registry::{markdown, pyi};
+use gearpair_study::registry::{markdown, pyi, python_api};
 use std::path::Path;
 
 fn check(relative: &str, want: &str) {
@@ -25,4 +26,9 @@ fn docs_settings_md_is_the_tables() {
 #[test]
 fn the_python_stub_is_the_tables() {
     check("python/gearpair/__init__.pyi", &pyi());
+}
+
+#[test]
+fn the_python_signatures_are_the_tables() {
+    check("python/gearpair/_api.py", &python_api());
 }
