@@ -17,6 +17,7 @@ use gearpair::fmi::model_description::{model_description, XmlError, CHECKED_IN_P
 use gearpair::fmi::model_description3::{model_description3, CHECKED_IN_PATH3};
 use gearpair::fmi::table::{markdown_table, Table};
 pub mod platform;
+pub mod wheel;
 
 use platform::{cross_build_command, cross_library, Missing, Platform, Probe, PLATFORMS};
 use std::fs;
@@ -53,11 +54,13 @@ pub enum PackageError {
     CrossFailed { platform: &'static str, status: std::process::ExitStatus, command: String },
     #[error("every platform was asked for, and {}", .0.iter().map(|m| m.to_string()).collect::<Vec<_>>().join("; "))]
     MissingPlatforms(Vec<Missing>),
+    #[error("python/pyproject.toml: {0}")]
+    Pyproject(String),
     #[error("this packager runs on none of the FMUs' platforms, so it has no native library to package")]
     NoNativePlatform,
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> PackageError + '_ {
+pub(crate) fn io(path: &Path) -> impl FnOnce(std::io::Error) -> PackageError + '_ {
     move |source| PackageError::Io { path: path.to_path_buf(), source }
 }
 
@@ -320,7 +323,7 @@ fn write_fmu(out: &Path, files: Vec<(String, Vec<u8>)>) -> Result<(), PackageErr
 }
 
 /// A zip of `files` (deflated) at `path`.
-fn write_zip(path: &Path, files: &[(String, Vec<u8>)]) -> Result<(), PackageError> {
+pub(crate) fn write_zip(path: &Path, files: &[(String, Vec<u8>)]) -> Result<(), PackageError> {
     fn zip_err(name: &str) -> impl FnOnce(zip::result::ZipError) -> PackageError + '_ {
         move |source| PackageError::Zip { name: name.to_string(), source }
     }

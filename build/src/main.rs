@@ -15,6 +15,7 @@
 //! cargo run -p gearpair-build --bin package-fmu -- --write-model-description   # refresh modelDescription/modelDescription.xml and modelDescription-fmi3.xml
 //! cargo run -p gearpair-build --bin package-fmu -- --write-readme      # refresh the variable list in README.md
 //! cargo run -p gearpair-build --bin package-fmu -- --write-value-references   # record new variables' value references
+//! cargo run -p gearpair-build --bin package-fmu -- --wheel             # the Python package's abi3 wheel into dist/ (as the main job)
 //! ```
 
 use gearpair_build::{
@@ -24,7 +25,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str =
-    "usage: package-fmu [--out PATH] [--out3 PATH] [--all-platforms | --native-only] [--no-build | --library LIB.so] | --write-model-description | --write-readme | --write-value-references";
+    "usage: package-fmu [--out PATH] [--out3 PATH] [--all-platforms | --native-only] [--no-build | --library LIB.so] | --write-model-description | --write-readme | --write-value-references | --wheel";
 
 fn main() -> ExitCode {
     let mut opts = Options::new(&crate_root().join("GearPair.fmu"));
@@ -58,6 +59,7 @@ fn main() -> ExitCode {
             "--write-model-description" => return report(write_model_description(&opts.root)),
             "--write-readme" => return report(write_readme(&opts.root).map(|p| vec![p])),
             "--write-value-references" => return report(write_value_references(&opts.root).map(|p| vec![p])),
+            "--wheel" => return report(gearpair_build::wheel::build_wheel(&opts.root, &opts.root.join("dist")).map(|p| vec![p])),
             "-h" | "--help" => {
                 println!("{USAGE}");
                 return ExitCode::SUCCESS;

@@ -1,4 +1,5 @@
-//! `gearpair`: the command line. With no subcommand it builds GearPair.fmu,
+//! `gearpair`: the command line. With no subcommand it builds GearPair.fmu and
+//! the Python package's abi3 wheel (dist/gearpair-*.whl), then
 //! runs the paper's study on the built-in defaults into `report/` and a
 //! default speed sweep of the paper's pair into the same folder (a `Speed
 //! sweep` section of report.md).
@@ -28,7 +29,7 @@ use std::sync::Arc;
     name = "gearpair",
     version,
     about = "Stochastic spur-gear-pair dynamics: FMU, single runs and the paper's study",
-    long_about = "Stochastic spur-gear-pair dynamics (6-DOF bending-torsional model, random transmission error and random friction).\n\nWith no subcommand: builds GearPair.fmu, then runs the paper's study (cases A-D) and a default speed sweep (500-9000 rpm, both directions) with the built-in defaults into ./report."
+    long_about = "Stochastic spur-gear-pair dynamics (6-DOF bending-torsional model, random transmission error and random friction).\n\nWith no subcommand: builds GearPair.fmu and the Python wheel (dist/), then runs the paper's study (cases A-D) and a default speed sweep (500-9000 rpm, both directions) with the built-in defaults into ./report."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -351,6 +352,15 @@ fn fmu(out: &Path) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Builds the Python package's library and writes its abi3 wheel into `dist`.
+fn python_wheel(dist: &Path) -> Result<(), CliError> {
+    let root = gearpair_build::crate_root();
+    let path =
+        gearpair_build::wheel::build_wheel(&root, &root.join(dist)).map_err(|source| CliError::Fmu { path: dist.to_path_buf(), source })?;
+    eprintln!("wrote {} (pip install {})", path.display(), path.display());
+    Ok(())
+}
+
 fn command_line() -> String {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let quoted: Vec<String> = args
@@ -443,7 +453,13 @@ fn main() -> ExitCode {
             if let Err(e) = &built {
                 eprintln!("gearpair: error: {e}; running the study anyway");
             }
-            study(StudyArgs::parse_defaults(), &command).and_then(|()| main_job_sweep(&command)).and(built)
+            // The Python package's abi3 wheel into dist/ (pip install dist/gearpair-*.whl);
+            // reported like the FMU, not stopping the study.
+            let wheel = python_wheel(Path::new("dist"));
+            if let Err(e) = &wheel {
+                eprintln!("gearpair: error: {e}; running the study anyway");
+            }
+            study(StudyArgs::parse_defaults(), &command).and_then(|()| main_job_sweep(&command)).and(built).and(wheel)
         }
     };
     match r {

@@ -137,9 +137,9 @@ class StudyResult(_Figures):
         return df
 
 
-# The sweep.csv columns that are not figures of METRICS: their SI name, unit and factor from the CSV.
+# The sweep.csv columns that are not figures of METRICS: their SI name, unit and the CSV's scale (CSV = SI x scale).
 _PLAIN = {
-    "speed_set_rpm": ("speed_set", "rad/s", math.pi / 30.0),
+    "speed_set_rpm": ("speed_set", "rad/s", 30.0 / math.pi),
     "f_mesh_hz": ("f_mesh", "Hz", 1.0),
     "iso_ratio_N": ("iso_ratio", "", 1.0),
     "iso_kv": ("iso_kv", "", 1.0),
@@ -188,7 +188,7 @@ class SweepResult(_Figures):
         return np.asarray(self._raw.get("seeds", np.zeros(0, dtype=np.uint32)))
 
     def _si(self) -> dict[str, tuple[str, str, float]]:
-        """CSV column -> (SI name, SI unit, factor from the CSV's value)."""
+        """CSV column -> (SI name, SI unit, the CSV's scale: CSV value = SI value x scale)."""
         si = dict(_PLAIN)
         for m in self._raw.get("metrics", []):
             if m["name"] == "speed":
@@ -197,8 +197,8 @@ class SweepResult(_Figures):
                 unit = "m"
             else:
                 unit = m["unit"].replace("^", "").replace(" ", ".")
-            si[m["column"]] = (m["name"], unit, 1.0 / m["scale"])
-            si[m["column"] + "_ci95"] = (m["name"] + "_ci95", unit, 1.0 / m["scale"])
+            si[m["column"]] = (m["name"], unit, m["scale"])
+            si[m["column"] + "_ci95"] = (m["name"] + "_ci95", unit, m["scale"])
         return si
 
     @property
@@ -217,8 +217,8 @@ class SweepResult(_Figures):
         out: dict[str, np.ndarray] = {}
         for col, values in curves[direction].items():
             if col in si:
-                name, _, factor = si[col]
-                out[name] = np.asarray(values) * factor
+                name, _, scale = si[col]
+                out[name] = np.asarray(values) / scale
             else:
                 out[col] = np.asarray(values)
         return out
