@@ -85,6 +85,9 @@ fmpy_tests/.venv/bin/python -m pip install --quiet --disable-pip-version-check -
 PATH="$PWD/fmpy_tests/.venv/bin:$PATH" fmpy_tests/.venv/bin/python -m pip install --quiet --disable-pip-version-check \
   --no-build-isolation --no-deps --force-reinstall ./python
 
+step "the Python package's abi3 wheel into dist/, as the main job writes it (python/tests/test_wheel.py installs it into a fresh venv)"
+cargo run --release --locked -p gearpair-build --bin package-fmu -- --wheel
+
 step "pytest python/tests (against target/release/gearpair and GearPair.fmu)"
 set +e
 GEARPAIR_FMU="$PWD/GearPair.fmu" GEARPAIR_CLI="$PWD/target/release/gearpair" \
