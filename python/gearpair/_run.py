@@ -35,6 +35,9 @@ class _Display:
     def __call__(self, label: str, done: int, total: int) -> None:
         if self.tqdm is not None:
             bar = self.bars.get(label)
+            if bar is not None and done < bar.n:  # a new batch of the same label (the study adds realisations)
+                bar.close()
+                bar = None
             if bar is None:
                 bar = self.bars[label] = self.tqdm(total=total, desc=f"gearpair {label}", unit=f" {self.unit}", leave=True)
             if bar.total != total:

@@ -1,6 +1,6 @@
 //! `gearpair._native`: the Python package's native module over the
 //! physics core and the study crate (python/gearpair/__init__.py is the
-//! package; python/README section in the top-level README).
+//! package; docs/python.md the user docs).
 //!
 //! - `parameters()`, `inputs()`, `outputs()`: the registry, under the FMU's names;
 //! - `simulate(...)`: one run on an output grid, as `gearpair simulate`
@@ -276,13 +276,14 @@ fn study_config(params: Option<&Bound<'_, PyAny>>, settings: StudySettings) -> R
 ///
 /// progress: True shows a progress bar; a callable is called as
 /// progress(label, done, total) after each realisation.
-/// submit: a callable submit(label, [task bytes]) -> [outcome bytes] that
-/// runs the realisations elsewhere (gearpair.study(client=...) passes
+/// submit: a callable submit(label, [task bytes], cancelled) -> [outcome
+/// bytes] that runs the realisations elsewhere (and stops when
+/// `cancelled()`, set by Ctrl-C) (gearpair.study(client=...) passes
 /// Dask's); each task is run by run_task. out: a folder for the command
 /// line's report (report.md, results.json, psd.csv; the figures are drawn
 /// by the command line only).
 ///
-/// Returns a dict of the figures (see the README). Runs with the GIL
+/// Returns a dict of the figures (gearpair.StudyResult wraps it). Runs with the GIL
 /// released, taking it only to call `progress` or `submit`.
 #[pyfunction]
 #[pyo3(signature = (*, params=None, progress=None, submit=None, out=None, command=None, **settings))]

@@ -52,7 +52,7 @@ fn label(b: &Batch<'_>) -> String {
     format!("case {}", b.case)
 }
 
-/// Sends every batch to `submit(label, [task bytes]) -> [outcome bytes]`.
+/// Sends every batch to `submit(label, [task bytes], cancelled) -> [outcome bytes]`.
 pub struct Submit {
     pub submit: Py<PyAny>,
     pub raised: Raised,

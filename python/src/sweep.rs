@@ -89,15 +89,15 @@ fn run(py: Python<'_>, p: &ParamSet, mut spec: SweepSpec, progress: Progress, su
 /// the sweep's base parameters (drive.mode = 2) as `--set` does.
 /// `linear_only`: ISO 6336-1's resonance speed and the linear modes alone.
 ///
-/// progress: True shows a progress bar; a callable is
-/// called as progress("sweep", done, total) after each task (a directed
-/// leg of a realisation, or an independent speed of one). submit: a
-/// callable submit(label, [task bytes]) -> [outcome bytes] that runs the
+/// progress: True shows a progress bar; a callable is called as
+/// progress("sweep", done, total) after each speed run (total: speeds x
+/// directions x realisations; with `submit`, the submitter reports tasks). submit: a
+/// callable submit(label, [task bytes], cancelled) -> [outcome bytes] that runs the
 /// tasks elsewhere (gearpair.sweep(client=...) passes Dask's); each task
 /// is run by run_task. out: a folder for the command line's sweep.csv and
 /// sweep.md (the figures are drawn by the command line only).
 ///
-/// Returns a dict (see the README); the numbers of "curves" are bitwise
+/// Returns a dict (gearpair.SweepResult wraps it); the numbers of "curves" are bitwise
 /// those of the command line's sweep.csv.
 #[pyfunction]
 #[pyo3(signature = (*, params=None, linear_only=false, progress=None, submit=None, out=None, command=None, **settings))]
