@@ -85,7 +85,7 @@ struct FmuArgs {
 #[derive(Args, Debug)]
 #[command(after_help = outputs_help())]
 struct SimulateArgs {
-    /// Simulated time [s]
+    /// Simulated time [s] (rows at every multiple of --interval up to it, and a last row at it when it is no multiple)
     #[arg(long, default_value_t = 0.1)]
     duration: f64,
     /// Output interval [s]

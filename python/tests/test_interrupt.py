@@ -47,14 +47,22 @@ try:
     {call}
     print("finished", flush=True)
 except KeyboardInterrupt:
-    print("caught", time.clock_gettime(time.CLOCK_MONOTONIC), flush=True)
+    caught = time.clock_gettime(time.CLOCK_MONOTONIC)
+    left = -1
+    if CLIENT is not None:  # the futures are cancelled: the scheduler forgets them
+        deadline = time.monotonic() + 5.0
+        while time.monotonic() < deadline and any(CLIENT.processing().values()):
+            time.sleep(0.02)
+        left = sum(len(v) for v in CLIENT.processing().values())
+    print("caught", caught, left, flush=True)
     os._exit(0)
 """
 
 
 def interrupt(call: str, tmp_path, where: str = "local", warm: str = "first"):
     """Runs `call` in a child, SIGINTs it AFTER s in; returns (seconds from
-    the signal to KeyboardInterrupt, the output folder)."""
+    the signal to KeyboardInterrupt, the output folder, the tasks the Dask
+    scheduler still had 5 s later, -1 without Dask)."""
     out = tmp_path / "out"
     code = textwrap.dedent(CHILD).replace("{call}", CALLS[call])
     child = subprocess.Popen(
@@ -72,13 +80,13 @@ def interrupt(call: str, tmp_path, where: str = "local", warm: str = "first"):
     words = stdout.split()
     assert words[:1] == ["caught"], f"no KeyboardInterrupt caught: {stdout!r} {stderr[-2000:]}"
     assert "PanicException" not in stderr and "panicked" not in stderr, stderr
-    return float(words[1]) - sent, out
+    return float(words[1]) - sent, out, int(words[2])
 
 
 @pytest.mark.parametrize("call", list(CALLS))
 @pytest.mark.parametrize("warm", ["first", "warm"])
 def test_ctrl_c_raises_keyboard_interrupt_within_half_a_second(call, warm, tmp_path):
-    delay, out = interrupt(call, tmp_path, warm=warm)
+    delay, out, _ = interrupt(call, tmp_path, warm=warm)
     assert 0.0 < delay < WITHIN, f"{call}: KeyboardInterrupt {delay:.3f} s after the signal"
     assert not out.exists(), f"{call} wrote {sorted(os.listdir(out))} though interrupted"
 
@@ -86,8 +94,9 @@ def test_ctrl_c_raises_keyboard_interrupt_within_half_a_second(call, warm, tmp_p
 @pytest.mark.parametrize("call", ["study", "sweep"])
 def test_ctrl_c_cancels_a_dask_run(call, tmp_path):
     pytest.importorskip("distributed")
-    delay, out = interrupt(call, tmp_path, where="dask")
+    delay, out, left = interrupt(call, tmp_path, where="dask")
     assert 0.0 < delay < WITHIN, f"{call} on Dask: KeyboardInterrupt {delay:.3f} s after the signal"
+    assert left == 0, f"{left} tasks still on the scheduler: the futures were not cancelled"
     assert not out.exists()
 
 
