@@ -17,7 +17,7 @@ use std::path::PathBuf;
     name = "gearpair",
     version,
     about = "Stochastic spur-gear-pair dynamics: FMU, single runs and the paper's study",
-    long_about = "Stochastic spur-gear-pair dynamics (6-DOF bending-torsional model, random transmission error and random friction).\n\nWith no subcommand: builds GearPair.fmu, then runs the paper's study (cases A-D) and a default speed sweep (500-9000 rpm, both directions) with the built-in defaults into ./report."
+    long_about = "Stochastic spur-gear-pair dynamics (6-DOF bending-torsional model, random transmission error and random friction).\n\nWith no subcommand: builds GearPair.fmu and the Python wheel (dist/), then runs the paper's study (cases A-D) and a default speed sweep (500-9000 rpm, both directions) with the built-in defaults into ./report."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -73,7 +73,7 @@ pub struct FmuArgs {
 #[derive(Args, Debug)]
 #[command(after_help = outputs_help())]
 pub struct SimulateArgs {
-    /// Simulated time [s]
+    /// Simulated time [s] (rows at every multiple of --interval up to it, and a last row at it when it is no multiple)
     #[arg(long, default_value_t = 0.1)]
     pub duration: f64,
     /// Output interval [s]

@@ -40,7 +40,7 @@ fn every_flag_of_simulate_and_step_study_is_in_the_doc() {
         }
     }
     // A default in the doc is clap's: simulate's --duration.
-    assert!(doc.contains("| `--duration` | `<DURATION>` | `0.1` | Simulated time [s] |"), "{PATH}: simulate --duration");
+    assert!(doc.contains("| `--duration` | `<DURATION>` | `0.1` | Simulated time [s] "), "{PATH}: simulate --duration");
 }
 
 #[test]
