@@ -4,6 +4,7 @@
 //! sweep` section of report.md).
 
 use clap::{Args, Parser, Subcommand};
+use gearpair::core::profile::StaticTeError;
 use gearpair::core::registry::{self, Access, Causality, Kind, Var};
 use gearpair::core::{Model, ParamError, ParamSet, SimError, T_IN_RATED};
 use gearpair_build::PackageError;
@@ -49,6 +50,23 @@ enum Command {
     Info(InfoArgs),
     /// Stepped speed sweep: DTE, dynamic factor, accelerations, contact loss and mesh lines per speed, up and down, against ISO 6336-1's resonance speed
     Sweep(SweepArgs),
+    /// Loaded static transmission error over one mesh cycle (quasi-static contact with the profile modification): TE peak-to-peak, loaded contact ratio, load per pair
+    StaticTe(StaticTeArgs),
+}
+
+#[derive(Args, Debug)]
+struct StaticTeArgs {
+    /// Drive torques on the pinion [N m], comma-separated (one summary row each; default: the paper's rated torque)
+    #[arg(long, value_delimiter = ',')]
+    t_in: Vec<f64>,
+    /// Pinion positions per mesh cycle
+    #[arg(long, default_value_t = 256)]
+    points: usize,
+    /// Print every position as CSV (t_in, psi, TE, pairs loaded, each pair's s and load) instead of the summary table
+    #[arg(long)]
+    csv: bool,
+    #[command(flatten)]
+    params: ParamArgs,
 }
 
 /// Model parameters: a TOML file and NAME=VALUE overrides.
@@ -180,6 +198,8 @@ enum CliError {
     Report(#[from] ReportError),
     #[error(transparent)]
     Settings(#[from] SettingsError),
+    #[error("--t-in/--points: {0}")]
+    StaticTe(#[from] StaticTeError),
     #[error("--outputs: unknown output '{name}'. {}", outputs_help())]
     UnknownOutput { name: String },
     #[error("{}: {source}", .path.display())]
@@ -426,6 +446,47 @@ fn info(a: InfoArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+fn static_te(a: StaticTeArgs) -> Result<(), CliError> {
+    let p = params_of(&a.params, ParamSet::DEFAULT)?;
+    let m = Model::new(&p.params)?;
+    let torques = if a.t_in.is_empty() { vec![T_IN_RATED] } else { a.t_in.clone() };
+    let runs = torques.iter().map(|&t| m.static_te(t, a.points)).collect::<Result<Vec<_>, _>>()?;
+    let mut out = std::io::stdout().lock();
+    let mut w = |line: String| writeln!(out, "{line}").map_err(CliError::Csv);
+    if a.csv {
+        w("t_in,psi,te,n_pairs,n_loaded,s_0,load_0,s_1,load_1,s_2,load_2".into())?;
+        for r in &runs {
+            for q in &r.points {
+                let mut line = format!("{},{},{},{},{}", r.t_in, q.psi, q.te, q.n_pairs, q.n_loaded);
+                for j in 0..q.s.len() {
+                    if j < q.n_pairs {
+                        line += &format!(",{},{}", q.s[j], q.load[j]);
+                    } else {
+                        line += ",,";
+                    }
+                }
+                w(line)?;
+            }
+        }
+        return Ok(());
+    }
+    w(format!("Loaded static transmission error, {} positions per mesh cycle (SI units; TE in um)", a.points))?;
+    w("| T_in [N m] | W [N] | TE mean [um] | TE peak-to-peak [um] | loaded contact ratio | largest pair load [N] |".into())?;
+    w("|---:|---:|---:|---:|---:|---:|".into())?;
+    for r in &runs {
+        w(format!(
+            "| {} | {:.1} | {:.4} | {:.4} | {:.4} | {:.1} |",
+            r.t_in,
+            r.w,
+            r.mean() * 1e6,
+            r.peak_to_peak() * 1e6,
+            r.loaded_contact_ratio(),
+            r.max_pair_load()
+        ))?;
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     gearpair_study::progress::install(gearpair_cli::bars::make);
     let cli = Cli::parse();
@@ -436,6 +497,7 @@ fn main() -> ExitCode {
         Some(Command::Study(a)) => study(a, &command),
         Some(Command::StepStudy(a)) => step(a),
         Some(Command::Info(a)) => info(a),
+        Some(Command::StaticTe(a)) => static_te(a),
         Some(Command::Sweep(a)) => sweep(&a, &command).map(|md| print!("{md}")),
         None => {
             // The FMU first; a failure there is reported but does not stop the study.

@@ -12,6 +12,9 @@
 //! - P_i = max(0, k_i delta_i + c_i d(delta_i)/dt) for delta_i > 0; back flank
 //!   P_i = min(0, k_i (delta_i + j) + c_i d(delta_i)/dt) for delta_i < -j
 //!   (backlash j); zero in between (contact loss)                              [N]
+//! - with a tip relief (docs/model.md, section 2b; [`super::profile`]) the
+//!   drive flank's delta_i is delta_i - C(s_i), its rate
+//!   d(delta_i)/dt - C'(s_i) r_bp omega_p (Harris 1958)                       [m]
 //! - sliding speed v_s,i = omega_p X_p,i - omega_g X_g,i - t.(v_p - v_g), arms
 //!   X_p = r_bp tan(alpha_w) + s_i, X_g = r_bg tan(alpha_w) - s_i               [m/s]
 //! - friction F_i = lambda_i mu |P_i|, lambda_i = v_s / sqrt(v_s^2 + v_reg^2)   [N]
@@ -28,6 +31,7 @@ use super::excitation::{sin_cos_turns, NoiseCache, Realisation, SamplePos, Sourc
 use super::geometry::{floor_split, Geometry, MAX_PAIRS};
 use super::math;
 use super::params::{DriveMode, FrictionDirection, Params};
+use super::profile::Profile;
 use super::stiffness::{mean_mesh_stiffness, PairTable};
 
 /// Number of first-order states: 12 of the two wheels and the input-shaft
@@ -146,6 +150,8 @@ pub struct Model {
     pub params: Params,
     pub geo: Geometry,
     pub k_pair: PairTable,
+    /// Profile modification: the separation of a pair along the line of action.
+    pub profile: Profile,
     /// Mean mesh stiffness k_m [N/m].
     pub k_mean: f64,
     /// Equivalent torsional mass m_e = I_p I_g / (I_p r_bg^2 + I_g r_bp^2) [kg].
@@ -185,6 +191,7 @@ impl Model {
     pub fn new(p: &Params) -> Result<Model, ParamError> {
         let geo = Geometry::new(p)?;
         let k_pair = PairTable::new(&geo, p);
+        let profile = Profile::new(&geo, p)?;
         let k_mean = mean_mesh_stiffness(&geo, &k_pair);
         let (r_bp, r_bg) = (geo.pinion.r_b, geo.gear.r_b);
         let (ip, ig) = (p.pinion.inertia, p.gear.inertia);
@@ -195,6 +202,7 @@ impl Model {
         Ok(Model {
             params: p.clone(),
             k_pair,
+            profile,
             k_mean,
             m_e,
             beta_mesh: c_m / k_mean,
@@ -335,6 +343,7 @@ impl Model {
         let mut any_drive = false;
         let mut any_back = false;
         let v2 = p.v_reg * p.v_reg;
+        let d_delta = d_dte + de;
         for pc in &contacts.pairs[..contacts.n.min(MAX_PAIRS)] {
             let k = self.k_pair.at_clamped(pc.s_t1);
             let mut delta = dte + e;
@@ -342,12 +351,20 @@ impl Model {
                 delta += r.pitch_p[pc.tooth_p as usize] + r.pitch_g[pc.tooth_g as usize];
             }
             let c = self.beta_mesh * k;
+            // Drive flank: a profile modification separates the pair by
+            // C(s), which moves with the contact at ds/dt = r_bp omega_p.
+            let (mut delta_d, mut d_delta_d) = (delta, d_delta);
+            if self.profile.on {
+                let (sep, slope) = self.profile.separation(pc.s_t1);
+                delta_d -= sep;
+                d_delta_d -= slope * self.r_bp * y[WP];
+            }
             let mut force = 0.0;
-            if delta > 0.0 {
-                force = (k * delta + c * (d_dte + de)).max(0.0);
+            if delta_d > 0.0 {
+                force = (k * delta_d + c * d_delta_d).max(0.0);
                 any_drive |= force > 0.0;
             } else if delta < -p.backlash {
-                force = (k * (delta + p.backlash) + c * (d_dte + de)).min(0.0);
+                force = (k * (delta + p.backlash) + c * d_delta).min(0.0);
                 any_back |= force < 0.0;
             }
             let s = pc.s_t1 - self.geo.s_t1_pitch + xi_s;

@@ -63,6 +63,8 @@ pub enum ParamError {
     },
     #[error("{wheel} root radius is not positive")]
     RootRadius { wheel: &'static str },
+    #[error(transparent)]
+    Profile(#[from] super::profile::ProfileError),
 }
 
 fn unit_suffix(unit: &str) -> String {

@@ -10,6 +10,7 @@ pub mod integrator;
 pub mod math;
 pub mod normal;
 pub mod params;
+pub mod profile;
 pub mod registry;
 pub mod stiffness;
 

@@ -9,6 +9,7 @@
 //! b = 69 mm, 10.6/7.43 kg, 147670/61426 kg mm^2, 2000 rpm, 2340.7 N m) plus
 //! the values the paper leaves out, each chosen and justified in docs/model.md.
 
+use super::profile::TipRelief;
 use std::f64::consts::PI;
 
 /// The paper's input torque T_p (Table 1) [N m].
@@ -100,6 +101,8 @@ pub struct WheelParams {
     pub k_x: f64,
     /// Support stiffness along y (perpendicular to the line of centres) k_y [N/m].
     pub k_y: f64,
+    /// Tip relief (ISO 21771; off by default), see [`crate::core::profile`].
+    pub tip_relief: TipRelief,
 }
 
 /// All parameters of the gear pair's model, in SI units.
@@ -195,8 +198,26 @@ impl Params {
         rho_f: 0.38,
         e_mod: 206.0e9,
         nu: 0.3,
-        pinion: WheelParams { z: 33, x_shift: 0.0, mass: 10.6, inertia: 147_670.0e-6, r_hub: R_HUB_P, k_x: 2.0e8, k_y: 2.0e8 },
-        gear: WheelParams { z: 26, x_shift: 0.0, mass: 7.43, inertia: 61_426.0e-6, r_hub: R_HUB_G, k_x: 2.0e8, k_y: 2.0e8 },
+        pinion: WheelParams {
+            z: 33,
+            x_shift: 0.0,
+            mass: 10.6,
+            inertia: 147_670.0e-6,
+            r_hub: R_HUB_P,
+            k_x: 2.0e8,
+            k_y: 2.0e8,
+            tip_relief: TipRelief::NONE,
+        },
+        gear: WheelParams {
+            z: 26,
+            x_shift: 0.0,
+            mass: 7.43,
+            inertia: 61_426.0e-6,
+            r_hub: R_HUB_G,
+            k_x: 2.0e8,
+            k_y: 2.0e8,
+            tip_relief: TipRelief::NONE,
+        },
         stiffness_model: StiffnessModel::PotentialEnergy,
         zeta_mesh: 0.07,
         zeta_bearing: 0.03,

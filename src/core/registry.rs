@@ -17,6 +17,7 @@
 use super::error::ParamError;
 use super::integrator::{balanced_load_torque, Outputs};
 use super::params::{DriveMode, FrictionDirection, ParamSet, Params, StiffnessModel, T_IN_RATED};
+use super::profile::ReliefShape;
 use super::Inputs;
 
 /// The type of a variable's value. Every value travels as f64: Integer
@@ -328,6 +329,24 @@ registry! {
         "Friction force direction: 1 perpendicular to the line of action (the flanks' tangent), 2 along the line of action, 3 as the seed's eq. (1) prints it, (sin, -cos) of the pressure angle (2 and 3 are ablations)",
         |s| s.params.friction_direction as i32 as f64,
         |s, v| s.params.friction_direction = FrictionDirection::from_number(v).unwrap_or(FrictionDirection::Tangent)),
+    PinionTipRelief: field!(147, "pinion.tip_relief", Real, "m", "um", 0.0, 1e-3,
+        "Tip relief C_a of the pinion along the line of action (ISO 21771; 0: off)", params.pinion.tip_relief.c_a),
+    PinionTipReliefLength: field!(148, "pinion.tip_relief_length", Real, "m", "mm", 0.0, 0.1,
+        "Length of the pinion's tip relief along the path of contact, from the end of contact at the pinion tip (at most the path of contact g_alpha)",
+        params.pinion.tip_relief.l_a),
+    PinionTipReliefShape: param(149, "pinion.tip_relief_shape", Kind::Integer, "", "", Some((1.0, 2.0)),
+        "Shape of the pinion's tip relief along the path of contact: 1 linear, 2 parabolic",
+        |s| s.params.pinion.tip_relief.shape as i32 as f64,
+        |s, v| s.params.pinion.tip_relief.shape = ReliefShape::from_number(v).unwrap_or(ReliefShape::Linear)),
+    GearTipRelief: field!(150, "gear.tip_relief", Real, "m", "um", 0.0, 1e-3,
+        "Tip relief C_a of the gear along the line of action (ISO 21771; 0: off)", params.gear.tip_relief.c_a),
+    GearTipReliefLength: field!(151, "gear.tip_relief_length", Real, "m", "mm", 0.0, 0.1,
+        "Length of the gear's tip relief along the path of contact, from the start of contact at the gear tip (at most the path of contact g_alpha)",
+        params.gear.tip_relief.l_a),
+    GearTipReliefShape: param(152, "gear.tip_relief_shape", Kind::Integer, "", "", Some((1.0, 2.0)),
+        "Shape of the gear's tip relief along the path of contact: 1 linear, 2 parabolic",
+        |s| s.params.gear.tip_relief.shape as i32 as f64,
+        |s, v| s.params.gear.tip_relief.shape = ReliefShape::from_number(v).unwrap_or(ReliefShape::Linear)),
 }
 
 /// The load torque [N m] that balances the rated drive torque at the
