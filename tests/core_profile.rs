@@ -223,3 +223,41 @@ fn bad_relief_parameters_are_refused_with_the_allowed_range() {
     assert!(matches!(m.static_te(f64::NAN, 8), Err(StaticTeError::Torque(_))));
     assert_eq!(m.static_te(1.0, 0).unwrap_err(), StaticTeError::Points(0));
 }
+
+#[test]
+fn slow_running_dte_follows_the_static_te() {
+    // Far below the first mesh mode (507 Hz) the dynamic transmission error
+    // is the static one plus a constant (the supports' deflection under the
+    // constant load), with and without relief: no friction, every random
+    // source and the TE harmonic off. Away from the contact changes only:
+    // there the stiffness jumps make the mesh mode ring (a step response).
+    let p0 = Params { mu0: 0.0, omega0: 2.0 * std::f64::consts::PI, ..base() }; // 60 rpm
+    let g = Model::new(&p0).unwrap().geo;
+    for p in [p0.clone(), relieved(&p0, 20e-6, 20e-6, g.double_zone(), ReliefShape::Linear)] {
+        let m = Arc::new(Model::new(&p).unwrap());
+        let t_load = T_IN_RATED * g.gear.r_b / g.pinion.r_b;
+        let u = gearpair::core::Inputs { t_in: T_IN_RATED, t_load, omega_in: 0.0 };
+        let mut sim = Simulation::new(m.clone(), 1, 0.0, u);
+        let t0 = m.settling_time();
+        sim.advance_to(t0).unwrap();
+        let n = 4096;
+        let stat = m.static_te(T_IN_RATED, n).unwrap();
+        let mut diff = Vec::new();
+        for i in 1..=1000 {
+            // Two mesh cycles at 60 rpm: 2 / (33 * 1 Hz).
+            sim.advance_to(t0 + i as f64 * 2.0 / 33.0 / 1000.0).unwrap();
+            let y = sim.state_now();
+            let psi = (g.pinion.r_b * y[2]).rem_euclid(g.p_b);
+            let near = |a: f64| (psi - a).abs().min(g.p_b - (psi - a).abs()) < 2e-3;
+            if near(0.0) || near(g.double_zone()) {
+                continue;
+            }
+            let q = &stat.points[((psi / g.p_b * n as f64) as usize).min(n - 1)];
+            diff.push(m.dte(y) - q.te);
+        }
+        let mean = diff.iter().sum::<f64>() / diff.len() as f64;
+        let worst = diff.iter().map(|d| (d - mean).abs()).fold(0.0, f64::max);
+        let ptp = stat.peak_to_peak();
+        assert!(worst < 0.03 * ptp, "{} um from the static TE (peak-to-peak {} um)", worst * 1e6, ptp * 1e6);
+    }
+}

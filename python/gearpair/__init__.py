@@ -5,6 +5,9 @@
 - ``simulate(duration, interval, params=None, outputs=None, inputs=None)``:
   one run as numpy arrays, bitwise the command line's ``gearpair simulate``
   and the FMU's outputs for the same parameters and seed;
+- ``static_te(t_in=2340.7, points=256, params=None)``: the loaded static
+  transmission error over a mesh cycle with the tip relief of ``params``, as
+  ``gearpair static-te``;
 - ``study(..., client=None)``: the paper's Monte Carlo study as ``gearpair
   study`` runs it, on every core here, or with its realisations as tasks of
   a ``dask.distributed`` client; the figures are bitwise the same either way;
@@ -18,9 +21,9 @@ messages; a run that diverges raises ``RuntimeError``.
 from __future__ import annotations
 
 from . import _native
-from ._native import __version__, inputs, outputs, parameters, simulate
+from ._native import __version__, inputs, outputs, parameters, simulate, static_te
 
-__all__ = ["__version__", "parameters", "inputs", "outputs", "simulate", "study", "sweep"]
+__all__ = ["__version__", "parameters", "inputs", "outputs", "simulate", "static_te", "study", "sweep"]
 
 
 def study(*, client=None, progress=True, **settings):

@@ -16,6 +16,11 @@ def simulate(
     outputs: list[str] | None = None,
     inputs: dict[str, Any] | None = None,
 ) -> dict[str, Any]: ...
+def static_te(
+    t_in: float = 2340.7,
+    points: int = 256,
+    params: dict[str, float | int | bool] | None = None,
+) -> dict[str, Any]: ...
 def study(
     *,
     client: Any = None,

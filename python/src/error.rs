@@ -28,6 +28,8 @@ pub enum Error {
     Sweep(#[from] SweepError),
     #[error(transparent)]
     Settings(#[from] SettingsError),
+    #[error("static_te: {0}")]
+    StaticTe(#[from] gearpair::core::profile::StaticTeError),
     #[error(transparent)]
     Case(#[from] UnknownCase),
     #[error(transparent)]

@@ -10,6 +10,8 @@
 //!   (Dask, gearpair/_dask.py) as task bytes (study::wire);
 //! - `sweep(...)`: the speed sweep as `gearpair sweep` runs it, its tasks
 //!   likewise (sweep.rs, study::sweep::wire);
+//! - `static_te(...)`: the loaded static transmission error over a mesh
+//!   cycle, as `gearpair static-te`;
 //! - `run_task(bytes) -> bytes`: one realisation or sweep task, what a Dask
 //!   worker runs.
 //!
@@ -194,6 +196,36 @@ fn simulate<'py>(
     Ok(out)
 }
 
+/// Loaded static transmission error of the pair over one mesh cycle, as
+/// `gearpair static-te` computes it (docs/model.md, section 2b): the
+/// quasi-static contact solution with the tip relief of `params`, at drive
+/// torque `t_in` [N m] and `points` pinion positions per mesh cycle.
+///
+/// Returns {"t_in", "w" (normal load [N]), "psi" (positions in the mesh
+/// cycle [m]), "te" (static TE [m]), "n_loaded" (pairs carrying load, int32),
+/// "load" (points x 3 array of each pair's load [N], 0 where no pair),
+/// "peak_to_peak" [m], "loaded_contact_ratio", "max_pair_load" [N]}.
+/// Raises ValueError for bad parameters, a negative or non-finite torque or
+/// no points.
+#[pyfunction]
+#[pyo3(signature = (t_in=T_IN_RATED, points=256, params=None))]
+fn static_te<'py>(py: Python<'py>, t_in: f64, points: usize, params: Option<&Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyDict>> {
+    let (_, model) = param_set(ParamSet::DEFAULT, params)?;
+    let r = model.static_te(t_in, points).map_err(Error::from)?;
+    let out = PyDict::new(py);
+    out.set_item("t_in", r.t_in)?;
+    out.set_item("w", r.w)?;
+    out.set_item("psi", PyArray1::from_vec(py, r.points.iter().map(|q| q.psi).collect()))?;
+    out.set_item("te", PyArray1::from_vec(py, r.points.iter().map(|q| q.te).collect()))?;
+    out.set_item("n_loaded", PyArray1::from_vec(py, r.points.iter().map(|q| q.n_loaded as i32).collect()))?;
+    let load: Vec<Vec<f64>> = r.points.iter().map(|q| q.load.to_vec()).collect();
+    out.set_item("load", numpy::PyArray2::from_vec2(py, &load)?)?;
+    out.set_item("peak_to_peak", r.peak_to_peak())?;
+    out.set_item("loaded_contact_ratio", r.loaded_contact_ratio())?;
+    out.set_item("max_pair_load", r.max_pair_load())?;
+    Ok(out)
+}
+
 /// The study's settings (from the keyword arguments), checked by the study
 /// crate as the command line's flags are (named by their keywords).
 fn study_config(params: Option<&Bound<'_, PyDict>>, settings: StudySettings) -> Result<StudyConfig, Error> {
@@ -304,6 +336,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(inputs, m)?)?;
     m.add_function(wrap_pyfunction!(outputs, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(static_te, m)?)?;
     m.add_function(wrap_pyfunction!(study, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(run_task, m)?)?;

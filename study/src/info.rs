@@ -60,6 +60,16 @@ pub fn summary(p: &Params, t_in: f64) -> Result<String, ParamError> {
     writeln!(w, "- mean mesh stiffness k_m = {:.4e} N/m; ISO 6336-1 method B: c' = {:.3} N/(mm um), c_gamma_alpha = {:.3} N/(mm um), c_gamma_alpha b = {:.4e} N/m (ratio {:.3})", m.k_mean, iso.c_single, iso.c_gamma_alpha, k_iso, m.k_mean / k_iso).unwrap();
     writeln!(w, "- normal force at T_in = {t_in} N m: F_n = {:.1} N; static deflection F_n/k_m = {:.2} um", f_n, f_n / m.k_mean * 1e6)
         .unwrap();
+    // The static TE needs a drive-flank torque (>= 0); `info` takes any finite one.
+    if let Ok(r) = m.static_te(t_in, 256) {
+        writeln!(
+            w,
+            "- loaded static TE at T_in = {t_in} N m (`gearpair static-te`, 256 positions): peak-to-peak {:.3} um, loaded contact ratio {:.4}",
+            r.peak_to_peak() * 1e6,
+            r.loaded_contact_ratio()
+        )
+        .unwrap();
+    }
     writeln!(
         w,
         "- equivalent torsional mass m_e = {:.4} kg, mesh damping c_m = {:.1} N s/m, support damping {:.1} / {:.1} / {:.1} / {:.1} N s/m",

@@ -421,6 +421,7 @@ pub fn pyi() -> String {
          def outputs() -> list[dict[str, Any]]: ...\n\
          def simulate(\n    duration: float,\n    interval: float,\n    params: dict[str, float | int | bool] | None = None,\n    \
          outputs: list[str] | None = None,\n    inputs: dict[str, Any] | None = None,\n) -> dict[str, Any]: ...\n\
+         def static_te(\n    t_in: float = {t_in:?},\n    points: int = 256,\n    params: dict[str, float | int | bool] | None = None,\n) -> dict[str, Any]: ...\n\
          def study(\n    *,\n    client: Any = None,\n    progress: bool | Callable[[str, int, int], object] = True,\n    \
          params: dict[str, float | int | bool] | None = None,\n{}    out: str | PathLike[str] | None = None,\n    command: str | None = None,\n\
          ) -> dict[str, Any]: ...\n\
@@ -428,7 +429,8 @@ pub fn pyi() -> String {
          params: dict[str, float | int | bool] | None = None,\n{}    linear_only: bool = False,\n    out: str | PathLike[str] | None = None,\n    \
          command: str | None = None,\n) -> dict[str, Any]: ...\n",
         python_parameters(crate::StudySettings::rows()),
-        python_parameters(crate::sweep::SweepSettings::rows())
+        python_parameters(crate::sweep::SweepSettings::rows()),
+        t_in = gearpair::core::T_IN_RATED
     )
 }
 
