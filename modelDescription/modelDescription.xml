@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearPair" guid="{6d07849d-e396-8a8b-c753-dce9d85ee86a}" description="Stochastic 6-DOF bending-torsional spur gear pair: potential-energy mesh stiffness, random transmission error, random friction and contact position, backlash" version="0.2.0" generationTool="gearpair 0.2.0 (src/fmi/model_description.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearPair" guid="{57a5f090-7078-2381-607f-e3219670f216}" description="Stochastic 6-DOF bending-torsional spur gear pair: potential-energy mesh stiffness, random transmission error, random friction and contact position, backlash" version="0.2.0" generationTool="gearpair 0.2.0 (src/fmi/model_description.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearPair" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -402,27 +402,27 @@
       <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="pinion.tip_relief" valueReference="147" description="Tip relief C_a of the pinion along the line of action (ISO 21771; 0: off)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pinion.C_a" valueReference="147" description="Tip relief C_a of the pinion along the line of action (ISO 21771; 0: off)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="um" min="0.0" max="0.001" start="0.0"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="pinion.tip_relief_length" valueReference="148" description="Length of the pinion&apos;s tip relief along the path of contact, from the end of contact at the pinion tip (at most the path of contact g_alpha)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pinion.L_Ca" valueReference="148" description="Length of the pinion&apos;s tip relief along the path of contact, from the end of contact at the pinion tip (at most the path of contact g_alpha)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="0.1" start="0.0"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="pinion.tip_relief_shape" valueReference="149" description="Shape of the pinion&apos;s tip relief along the path of contact: 1 linear, 2 parabolic" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pinion.Ca_shape" valueReference="149" description="Shape of the pinion&apos;s tip relief along the path of contact: 1 linear, 2 parabolic" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="gear.tip_relief" valueReference="150" description="Tip relief C_a of the gear along the line of action (ISO 21771; 0: off)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gear.C_a" valueReference="150" description="Tip relief C_a of the gear along the line of action (ISO 21771; 0: off)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="um" min="0.0" max="0.001" start="0.0"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="gear.tip_relief_length" valueReference="151" description="Length of the gear&apos;s tip relief along the path of contact, from the start of contact at the gear tip (at most the path of contact g_alpha)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gear.L_Ca" valueReference="151" description="Length of the gear&apos;s tip relief along the path of contact, from the start of contact at the gear tip (at most the path of contact g_alpha)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="0.0" max="0.1" start="0.0"/>
     </ScalarVariable>
     <!-- index 90 -->
-    <ScalarVariable name="gear.tip_relief_shape" valueReference="152" description="Shape of the gear&apos;s tip relief along the path of contact: 1 linear, 2 parabolic" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gear.Ca_shape" valueReference="152" description="Shape of the gear&apos;s tip relief along the path of contact: 1 linear, 2 parabolic" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
   </ModelVariables>

@@ -30,7 +30,7 @@ fn separation_is_the_relief_law_by_hand() {
         let m = Model::new(&relieved(&p0, c_a, 0.0, l_a, shape)).unwrap();
         assert!(m.profile.on);
         let law = |x: f64| if shape == ReliefShape::Linear { c_a * x } else { c_a * x * x };
-        // Pinion tip relief: from s_E - L_a to the end of contact s_E.
+        // Pinion tip relief: from s_E - L_Ca to the end of contact s_E.
         for x in [0.0, 0.25, 0.5, 1.0] {
             let s = g.s_t1_end - l_a * (1.0 - x);
             let (c, _) = m.profile.separation(s);
@@ -123,7 +123,7 @@ fn ptp(p: &Params, f: &[f64]) -> Vec<f64> {
 #[test]
 fn harris_map_linear_long_relief_sized_at_the_design_load() {
     // Design load W_d: the rated torque. Long relief: each wheel's relief
-    // spans its double-contact zone, L_a = (eps_alpha - 1) p_b; its amount is
+    // spans its double-contact zone, L_Ca = (eps_alpha - 1) p_b; its amount is
     // the single-pair deflection W_d / k at the point where single contact
     // begins on that wheel's side (where the relief starts).
     let p0 = base();
@@ -203,7 +203,7 @@ fn bad_relief_parameters_are_refused_with_the_allowed_range() {
     let mut s = ParamSet::DEFAULT;
     let e = s.set(Key::PinionTipRelief, -1e-6).unwrap_err();
     assert!(matches!(e, ParamError::OutOfBounds { .. }), "{e}");
-    assert!(e.to_string().contains("pinion.tip_relief: value -1e-6 is outside [0, 0.001] m"), "{e}");
+    assert!(e.to_string().contains("pinion.C_a: value -1e-6 is outside [0, 0.001] m"), "{e}");
     assert!(matches!(s.set(Key::GearTipRelief, f64::NAN), Err(ParamError::NotFinite { .. })));
     assert!(matches!(s.set(Key::GearTipReliefShape, 3.0), Err(ParamError::OutOfBounds { .. })));
     assert!(matches!(s.set(Key::GearTipReliefLength, -1.0), Err(ParamError::OutOfBounds { .. })));

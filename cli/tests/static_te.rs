@@ -30,16 +30,7 @@ fn unmodified_peak_to_peak_grows_in_proportion_to_the_torque() {
 
 #[test]
 fn linear_long_relief_cuts_the_peak_to_peak_at_the_design_load() {
-    let set = [
-        "--set",
-        "pinion.tip_relief=26e-6",
-        "--set",
-        "gear.tip_relief=26.05e-6",
-        "--set",
-        "pinion.tip_relief_length=13.382e-3",
-        "--set",
-        "gear.tip_relief_length=13.382e-3",
-    ];
+    let set = ["--set", "pinion.C_a=26e-6", "--set", "gear.C_a=26.05e-6", "--set", "pinion.L_Ca=13.382e-3", "--set", "gear.L_Ca=13.382e-3"];
     let none = rows(&gearpair(&["static-te"]));
     let linear = rows(&gearpair(&[&["static-te"][..], &set[..]].concat()));
     assert!(linear[0][3] * 3.0 < none[0][3], "{} um against {} um", linear[0][3], none[0][3]);
@@ -59,11 +50,11 @@ fn csv_has_one_row_per_position() {
 #[test]
 fn bad_relief_is_refused_with_exit_code_2() {
     for (args, needle) in [
-        (vec!["--set", "pinion.tip_relief=-1e-6"], "pinion.tip_relief: value -1e-6 is outside [0, 0.001] m"),
-        (vec!["--set", "gear.tip_relief=nan"], "gear.tip_relief: value NaN is not finite"),
+        (vec!["--set", "pinion.C_a=-1e-6"], "pinion.C_a: value -1e-6 is outside [0, 0.001] m"),
+        (vec!["--set", "gear.C_a=nan"], "gear.C_a: value NaN is not finite"),
         (
-            vec!["--set", "gear.tip_relief=1e-6", "--set", "gear.tip_relief_length=0.04"],
-            "gear.tip_relief_length: 40.000000 mm reaches beyond the path of contact; allowed 0 to g_alpha = 34.046872 mm",
+            vec!["--set", "gear.C_a=1e-6", "--set", "gear.L_Ca=0.04"],
+            "gear.L_Ca: 40.000000 mm reaches beyond the path of contact; allowed 0 to g_alpha = 34.046872 mm",
         ),
         (vec!["--t-in=-1"], "needs a finite torque >= 0"),
         (vec!["--points", "0"], "at least 1 is needed"),

@@ -10,11 +10,11 @@ import pytest
 import gearpair
 
 RELIEF = {
-    "pinion.tip_relief": 26e-6,
-    "pinion.tip_relief_length": 13.382e-3,
-    "gear.tip_relief": 26.05e-6,
-    "gear.tip_relief_length": 13.382e-3,
-    "gear.tip_relief_shape": 2,
+    "pinion.C_a": 26e-6,
+    "pinion.L_Ca": 13.382e-3,
+    "gear.C_a": 26.05e-6,
+    "gear.L_Ca": 13.382e-3,
+    "gear.Ca_shape": 2,
 }
 
 
@@ -45,8 +45,8 @@ def test_unmodified_pair_loads_every_pair_in_the_contact_zone():
 @pytest.mark.parametrize(
     "kwargs, needle",
     [
-        ({"params": {"pinion.tip_relief": -1e-6}}, "pinion.tip_relief: value -1e-6 is outside [0, 0.001] m"),
-        ({"params": {"gear.tip_relief": 1e-6, "gear.tip_relief_length": 0.05}}, "gear.tip_relief_length: 50.000000 mm reaches beyond"),
+        ({"params": {"pinion.C_a": -1e-6}}, "pinion.C_a: value -1e-6 is outside [0, 0.001] m"),
+        ({"params": {"gear.C_a": 1e-6, "gear.L_Ca": 0.05}}, "gear.L_Ca: 50.000000 mm reaches beyond"),
         ({"t_in": -1.0}, "needs a finite torque >= 0"),
         ({"points": 0}, "at least 1 is needed"),
     ],

@@ -10,18 +10,18 @@
 //! the loaded contact ratio and the transmission error follow from that
 //! contact law; nothing is added as a harmonic.
 //!
-//! The start of relief is given as the **length of relief L_a along the path
+//! The start of relief is given as the **length of relief L_Ca along the path
 //! of contact**, measured from the end of the path at that wheel's tip: the
 //! pinion's tip is at the end of contact s_E, the gear's at the start s_A.
-//! With x the distance into the relieved zone over L_a (0 at the start of
+//! With x the distance into the relieved zone over L_Ca (0 at the start of
 //! relief, 1 at the tip), the relief is
 //! - linear: C = C_a x;
 //! - parabolic: C = C_a x^2
-//!   (ISO 21771:2007, 4.x profile modifications: tip relief C_a, length of tip
+//!   (ISO 21771:2007, profile modifications: tip relief C_a, length of tip
 //!   relief L_Ca, linear and progressive (parabolic) forms; Harris 1958, Proc.
 //!   IMechE 172, "Dynamic loads on the teeth of spur gears": relief as a
 //!   separation along the line of action; "long" relief spans the whole
-//!   double-contact zone, L_a = (eps_alpha - 1) p_b).
+//!   double-contact zone, L_Ca = (eps_alpha - 1) p_b).
 //!
 //! Tip relief on a wheel's tip is, seen from the mating wheel, a relief at
 //! its root; a root relief of the mating wheel over the same stretch of the
@@ -43,7 +43,7 @@ pub enum ReliefShape {
 }
 
 impl ReliefShape {
-    /// The shape numbered `v` as `pinion.tip_relief_shape` numbers them.
+    /// The shape numbered `v` as `pinion.Ca_shape` numbers them.
     pub fn from_number(v: f64) -> Option<Self> {
         [Self::Linear, Self::Parabolic].into_iter().find(|d| *d as i32 as f64 == v)
     }
@@ -54,7 +54,7 @@ impl ReliefShape {
 pub struct TipRelief {
     /// Amount of relief at the tip C_a, along the line of action [m] (0: off).
     pub c_a: f64,
-    /// Length of relief L_a along the path of contact, from the end of the
+    /// Length of relief L_Ca along the path of contact, from the end of the
     /// path at this wheel's tip [m].
     pub l_a: f64,
     /// Shape of the relief.
@@ -70,13 +70,13 @@ impl TipRelief {
 #[derive(Clone, Debug, PartialEq, Error)]
 pub enum ProfileError {
     #[error(
-        "{wheel}.tip_relief_length: {:.6} mm reaches beyond the path of contact; allowed 0 to g_alpha = {:.6} mm (the relief starts inside the path)",
+        "{wheel}.L_Ca: {:.6} mm reaches beyond the path of contact; allowed 0 to g_alpha = {:.6} mm (the relief starts inside the path)",
         .l_a * 1e3,
         .g_alpha * 1e3
     )]
     LengthBeyondPath { wheel: &'static str, l_a: f64, g_alpha: f64 },
     #[error(
-        "{wheel}.tip_relief_length is 0 with {wheel}.tip_relief = {:.6} um: a relief needs a length along the path of contact, in (0, {:.6}] mm",
+        "{wheel}.L_Ca is 0 with {wheel}.C_a = {:.6} um: a relief needs a length along the path of contact, in (0, {:.6}] mm",
         .c_a * 1e6,
         .g_alpha * 1e3
     )]
@@ -90,7 +90,7 @@ struct Side {
     c_a: f64,
     /// Start of relief as a position from T1 [m].
     s_t1_start: f64,
-    /// Direction into the relieved zone over its length, +-1 / L_a [1/m].
+    /// Direction into the relieved zone over its length, +-1 / L_Ca [1/m].
     dir_over_l: f64,
     parabolic: bool,
 }
@@ -139,7 +139,7 @@ pub struct Profile {
 
 impl Profile {
     /// The modifications of `p` on the pair's path of contact; checks that
-    /// each relief fits (0 <= L_a <= g_alpha, L_a > 0 where C_a > 0).
+    /// each relief fits (0 <= L_Ca <= g_alpha, L_Ca > 0 where C_a > 0).
     pub fn new(g: &Geometry, p: &Params) -> Result<Profile, ProfileError> {
         let pinion = Side::new(&p.pinion.tip_relief, "pinion", g.s_t1_end, 1.0, g.g_alpha)?;
         let gear = Side::new(&p.gear.tip_relief, "gear", g.s_t1_start, -1.0, g.g_alpha)?;
