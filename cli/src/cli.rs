@@ -38,6 +38,23 @@ pub enum Command {
     Info(InfoArgs),
     /// Stepped speed sweep: DTE, dynamic factor, accelerations, contact loss and mesh lines per speed, up and down, against ISO 6336-1's resonance speed
     Sweep(SweepArgs),
+    /// Loaded static transmission error over one mesh cycle (quasi-static contact with the profile modification): TE peak-to-peak, loaded contact ratio, load per pair
+    StaticTe(StaticTeArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct StaticTeArgs {
+    /// Drive torques on the pinion [N m], comma-separated (one summary row each; default: the paper's rated torque)
+    #[arg(long, value_delimiter = ',')]
+    pub t_in: Vec<f64>,
+    /// Pinion positions per mesh cycle
+    #[arg(long, default_value_t = 256)]
+    pub points: usize,
+    /// Print every position as CSV (t_in, psi, TE, pairs loaded, each pair's s and load) instead of the summary table
+    #[arg(long)]
+    pub csv: bool,
+    #[command(flatten)]
+    pub params: ParamArgs,
 }
 
 /// Model parameters: a TOML file and NAME=VALUE overrides.

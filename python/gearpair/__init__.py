@@ -5,6 +5,9 @@
 - ``simulate(duration, interval, ...)``: one run as a numpy structured
   array (field "time" and one per output, as fmpy's ``simulate_fmu``),
   bitwise the command line's ``gearpair simulate`` and the FMU's outputs;
+- ``static_te(t_in=2340.7, points=256, params=None)``: the loaded static
+  transmission error over a mesh cycle with the tip relief of ``params``, as
+  ``gearpair static-te``;
 - ``study(...)``: the paper's Monte Carlo study as ``gearpair study`` runs
   it, on every core here or on a ``dask.distributed`` client, bitwise the
   same either way; returns a :class:`StudyResult`;
@@ -25,7 +28,7 @@ import numpy as np
 
 from . import _native, _run
 from ._api import study as _study, sweep as _sweep
-from ._native import __version__, inputs, outputs, parameters
+from ._native import __version__, inputs, outputs, parameters, static_te
 from ._results import StudyResult, SweepResult
 
 __all__ = [
@@ -34,6 +37,7 @@ __all__ = [
     "inputs",
     "outputs",
     "simulate",
+    "static_te",
     "study",
     "sweep",
     "StudyResult",

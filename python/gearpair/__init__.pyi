@@ -24,6 +24,11 @@ def simulate(
     inputs: Mapping[str, Any] | None = None,
     progress: Progress = False,
 ) -> npt.NDArray[np.void]: ...
+def static_te(
+    t_in: float = 2340.7,
+    points: int = 256,
+    params: Mapping[str, float | int | bool] | None = None,
+) -> dict[str, Any]: ...
 def study(
     *,
     client: Any = None,

@@ -615,6 +615,11 @@ pub fn pyi() -> String {
          outputs: str | Sequence[str] | None = None,\n    inputs: Mapping[str, Any] | None = None,\n    progress: Progress = False,\n\
          ) -> npt.NDArray[np.void]: ...\n"
     );
+    let _ = writeln!(
+        s,
+        "def static_te(\n    t_in: float = {:?},\n    points: int = 256,\n    params: Mapping[str, float | int | bool] | None = None,\n) -> dict[str, Any]: ...",
+        gearpair::core::T_IN_RATED
+    );
     for f in py_functions() {
         let _ = writeln!(s, "{} ...", py_signature(&f));
     }
