@@ -142,47 +142,88 @@ pub unsafe fn call_reentrant(
     c: *mut c_void,
     body: impl FnOnce(&mut Reentrant) -> Result<Status, FmiError>,
 ) -> Status {
-    // SAFETY: the caller's contract is this function's.
-    let Some(inst) = (unsafe { instance(c) }) else {
-        return Status::Error;
-    };
-    if let Err(e) = inst.check_call(iface, allowed) {
-        return guard(Status::Fatal, || inst.fail(func, &e));
+    {
+        // SAFETY: the caller's contract is this function's. The reference
+        // lives for this block only: it is gone before the body can call
+        // the host back.
+        let Some(inst) = (unsafe { instance(c) }) else {
+            return Status::Error;
+        };
+        if let Err(e) = inst.check_call(iface, allowed) {
+            return guard(Status::Fatal, || inst.fail(func, &e));
+        }
     }
-    let p: *mut Instance = inst;
+    // SAFETY (of every later use of `p`): `p` is the host's own pointer `c`,
+    // not one derived from a `&mut Instance`, so it has the provenance the
+    // host's pointer has. A call the host makes back into the instance turns
+    // its copy of that same pointer into a `&mut` ([`instance`]), which under
+    // Rust's aliasing rules invalidates references derived from `p` but not
+    // `p` itself; `Reentrant::with` makes a fresh `&mut` from `p` for each
+    // borrow and lets it go before the host can be called back, and the
+    // last use below comes after the body (and with it every callback) has
+    // returned.
+    let p = c.cast::<Instance>();
     let mut handle = Reentrant(p);
     let r = catch_unwind(AssertUnwindSafe(|| body(&mut handle)));
-    // SAFETY: the body has returned: no other reference to the live instance remains.
+    // SAFETY: `p` is the live instance checked above (fmi3FreeInstance is
+    // refused in Intermediate Update Mode, so the host cannot have freed it),
+    // and the body has returned: no other reference to it remains.
     finish(unsafe { &mut *p }, func, r)
 }
 
+/// The FMI interface a function of [`fmi_function!`] belongs to, named by
+/// its C return type: `fmi2Status` for FMI 2.0 (`fmi2*`, on an
+/// `fmi2Component`), `fmi3Status` for FMI 3.0 (`fmi3*`, on an
+/// `fmi3Instance`). Both handles are `void *` in C; the macro checks at
+/// compile time that the function's name has the interface's prefix.
+pub trait Api: From<Status> {
+    /// The instance handle of the interface's C API.
+    type Handle;
+    const IFACE: Interface;
+    /// The prefix of the interface's function names.
+    const PREFIX: &'static str;
+}
+
+impl Api for super::types::fmi2Status {
+    type Handle = super::types::fmi2Component;
+    const IFACE: Interface = Interface::Fmi2;
+    const PREFIX: &'static str = "fmi2";
+}
+
+impl Api for super::types::fmi3Status {
+    type Handle = super::types::fmi3Instance;
+    const IFACE: Interface = Interface::Fmi3;
+    const PREFIX: &'static str = "fmi3";
+}
+
+/// Whether `name` starts with `prefix` (at compile time, for [`fmi_function!`]).
+pub const fn has_prefix(name: &str, prefix: &str) -> bool {
+    let (n, p) = (name.as_bytes(), prefix.as_bytes());
+    if n.len() < p.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < p.len() {
+        if n[i] != p[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
 /// Defines an exported function on an instance. The function's name (also
-/// the name its messages carry) and its allowed-state mask are given once;
-/// the body runs with the instance bound to the given name and returns
-/// `Result<Status, FmiError>`. Without a return type the function is an
-/// `fmi2*` one (`fmi2Component`, `fmi2Status`); `-> fmi3Status` makes an
-/// `fmi3*` one (`fmi3Instance`).
+/// the name its messages carry), its interface and its allowed-state mask
+/// are given once; the body runs with the instance bound to the given name
+/// and returns `Result<Status, FmiError>`. Every use names its C return
+/// type, `-> fmi2Status` or `-> fmi3Status`, which is its interface
+/// ([`Api`]): the instance handle's type (`fmi2Component`, `fmi3Instance`)
+/// and the interface checked follow from it, a use without one does not
+/// compile, nor does one whose name lacks the interface's prefix.
 macro_rules! fmi_function {
     (
         $(#[$doc:meta])*
-        fn $name:ident($c:ident $(, $arg:ident: $ty:ty)* $(,)?) [$mask:expr] |$inst:ident| $body:block
-    ) => {
-        crate::fmi::boundary::fmi_function! {
-            @def $(#[$doc])* fn $name($c: fmi2Component $(, $arg: $ty)*) -> fmi2Status,
-            crate::fmi::machine::Interface::Fmi2, [$mask] |$inst| $body
-        }
-    };
-    (
-        $(#[$doc:meta])*
-        fn $name:ident($c:ident $(, $arg:ident: $ty:ty)* $(,)?) -> fmi3Status [$mask:expr] |$inst:ident| $body:block
-    ) => {
-        crate::fmi::boundary::fmi_function! {
-            @def $(#[$doc])* fn $name($c: fmi3Instance $(, $arg: $ty)*) -> fmi3Status,
-            crate::fmi::machine::Interface::Fmi3, [$mask] |$inst| $body
-        }
-    };
-    (
-        @def $(#[$doc:meta])* fn $name:ident($c:ident: $cty:ty $(, $arg:ident: $ty:ty)*) -> $ret:ty, $iface:expr, [$mask:expr] |$inst:ident| $body:block
+        fn $name:ident($c:ident $(, $arg:ident: $ty:ty)* $(,)?) -> $ret:ident [$mask:expr] |$inst:ident| $body:block
     ) => {
         $(#[$doc])*
         ///
@@ -192,10 +233,23 @@ macro_rules! fmi_function {
         /// or valid for the element counts given with it, for the duration of
         /// the call (FMI 2.0, 2.1; FMI 3.0, 2.2).
         #[no_mangle]
-        pub unsafe extern "C" fn $name($c: $cty $(, $arg: $ty)*) -> $ret {
+        pub unsafe extern "C" fn $name($c: <$ret as crate::fmi::boundary::Api>::Handle $(, $arg: $ty)*) -> $ret {
+            const _: () = assert!(
+                crate::fmi::boundary::has_prefix(stringify!($name), <$ret as crate::fmi::boundary::Api>::PREFIX),
+                concat!(stringify!($name), ": the name does not match the interface of its return type")
+            );
             let body = |$inst: &mut crate::fmi::instance::Instance| -> Result<Status, crate::fmi::error::FmiError> { $body };
             // SAFETY: this function's contract is `call`'s.
-            unsafe { crate::fmi::boundary::call(stringify!($name), $iface, $mask, $c, body) }.into()
+            unsafe {
+                crate::fmi::boundary::call(
+                    stringify!($name),
+                    <$ret as crate::fmi::boundary::Api>::IFACE,
+                    $mask,
+                    $c,
+                    body,
+                )
+            }
+            .into()
         }
     };
 }

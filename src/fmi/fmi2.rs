@@ -1,5 +1,5 @@
 //! The 34 exported `fmi2*` functions of FMI 2.0 Co-Simulation. Each one on
-//! an instance is a [`fmi_function!`]: its name and allowed states are
+//! an instance is a [`fmi_function!`] `-> fmi2Status`: its name and allowed states are
 //! written once, its body turns the pointer arguments into slices with
 //! [`arg`] and delegates to [`Instance`]. fmi2Instantiate and
 //! fmi2FreeInstance, which create and destroy the instance, run inside the
@@ -132,7 +132,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 }
 
 fmi_function! {
-    fn fmi2SetDebugLogging(c, loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) [mask::SET_DEBUG_LOGGING] |inst| {
+    fn fmi2SetDebugLogging(c, loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) -> fmi2Status [mask::SET_DEBUG_LOGGING] |inst| {
         // SAFETY: `categories` holds nCategories strings (FMI 2.0, 2.1.5).
         unsafe { set_debug_logging(inst, loggingOn != fmi2False, categories, nCategories) }
     }
@@ -141,25 +141,25 @@ fmi_function! {
 // ---- life cycle ----------------------------------------------------------
 
 fmi_function! {
-    fn fmi2SetupExperiment(c, toleranceDefined: fmi2Boolean, tolerance: fmi2Real, startTime: fmi2Real, stopTimeDefined: fmi2Boolean, stopTime: fmi2Real) [mask::SETUP_EXPERIMENT] |inst| {
+    fn fmi2SetupExperiment(c, toleranceDefined: fmi2Boolean, tolerance: fmi2Real, startTime: fmi2Real, stopTimeDefined: fmi2Boolean, stopTime: fmi2Real) -> fmi2Status [mask::SETUP_EXPERIMENT] |inst| {
         inst.setup_experiment((toleranceDefined != fmi2False).then_some(tolerance), startTime, (stopTimeDefined != fmi2False).then_some(stopTime))
     }
 }
 
 fmi_function! {
-    fn fmi2EnterInitializationMode(c) [mask::ENTER_INITIALIZATION_MODE] |inst| { inst.enter_initialization_mode() }
+    fn fmi2EnterInitializationMode(c) -> fmi2Status [mask::ENTER_INITIALIZATION_MODE] |inst| { inst.enter_initialization_mode() }
 }
 
 fmi_function! {
-    fn fmi2ExitInitializationMode(c) [mask::EXIT_INITIALIZATION_MODE] |inst| { inst.exit_initialization_mode() }
+    fn fmi2ExitInitializationMode(c) -> fmi2Status [mask::EXIT_INITIALIZATION_MODE] |inst| { inst.exit_initialization_mode() }
 }
 
 fmi_function! {
-    fn fmi2Terminate(c) [mask::TERMINATE] |inst| { inst.terminate() }
+    fn fmi2Terminate(c) -> fmi2Status [mask::TERMINATE] |inst| { inst.terminate() }
 }
 
 fmi_function! {
-    fn fmi2Reset(c) [mask::RESET] |inst| { inst.reset() }
+    fn fmi2Reset(c) -> fmi2Status [mask::RESET] |inst| { inst.reset() }
 }
 
 // ---- getters and setters ---------------------------------------------------
@@ -179,13 +179,13 @@ fn to_bool(x: f64) -> fmi2Boolean {
 macro_rules! get_set {
     ($get:ident, $set:ident, $t:ty, $ty:expr, $to:expr, $from:expr) => {
         fmi_function! {
-            fn $get(c, vr: *const fmi2ValueReference, nvr: usize, value: *mut $t) [mask::GET] |inst| {
+            fn $get(c, vr: *const fmi2ValueReference, nvr: usize, value: *mut $t) -> fmi2Status [mask::GET] |inst| {
                 // SAFETY: the function's contract covers vr and value.
                 unsafe { get_values(inst, $ty, (vr, value, nvr), VALUE_ARGS, $to) }
             }
         }
         fmi_function! {
-            fn $set(c, vr: *const fmi2ValueReference, nvr: usize, value: *const $t) [mask::SET] |inst| {
+            fn $set(c, vr: *const fmi2ValueReference, nvr: usize, value: *const $t) -> fmi2Status [mask::SET] |inst| {
                 // SAFETY: the function's contract covers vr and value.
                 unsafe { set_values(inst, $ty, (vr, value, nvr), VALUE_ARGS, $from) }
             }
@@ -202,7 +202,7 @@ get_set!(fmi2GetString, fmi2SetString, fmi2String, FmiType::String, |_| ptr::nul
 // ---- FMU state -------------------------------------------------------------
 
 fmi_function! {
-    fn fmi2GetFMUstate(c, FMUstate: *mut fmi2FMUstate) [mask::FMU_STATE] |inst| {
+    fn fmi2GetFMUstate(c, FMUstate: *mut fmi2FMUstate) -> fmi2Status [mask::FMU_STATE] |inst| {
         // SAFETY: FMUstate points to the host's fmi2FMUstate variable.
         let slot = unsafe { arg::out(FMUstate, "FMUstate")? };
         inst.get_fmu_state(slot)
@@ -212,13 +212,13 @@ fmi_function! {
 fmi_function! {
     /// The FMU state is one of this instance's (compared by address, never
     /// read through an unknown pointer).
-    fn fmi2SetFMUstate(c, FMUstate: fmi2FMUstate) [mask::FMU_STATE] |inst| {
+    fn fmi2SetFMUstate(c, FMUstate: fmi2FMUstate) -> fmi2Status [mask::FMU_STATE] |inst| {
         inst.set_fmu_state(FMUstate)
     }
 }
 
 fmi_function! {
-    fn fmi2FreeFMUstate(c, FMUstate: *mut fmi2FMUstate) [mask::FMU_STATE] |inst| {
+    fn fmi2FreeFMUstate(c, FMUstate: *mut fmi2FMUstate) -> fmi2Status [mask::FMU_STATE] |inst| {
         // SAFETY: FMUstate points to the host's fmi2FMUstate variable.
         let slot = unsafe { arg::out(FMUstate, "FMUstate")? };
         inst.free_fmu_state_slot(slot)
@@ -226,7 +226,7 @@ fmi_function! {
 }
 
 fmi_function! {
-    fn fmi2SerializedFMUstateSize(c, FMUstate: fmi2FMUstate, size: *mut usize) [mask::FMU_STATE] |inst| {
+    fn fmi2SerializedFMUstateSize(c, FMUstate: fmi2FMUstate, size: *mut usize) -> fmi2Status [mask::FMU_STATE] |inst| {
         // SAFETY: size points to the host's variable.
         let size = unsafe { arg::out(size, "size")? };
         *size = inst.serialized(FMUstate)?.len();
@@ -235,7 +235,7 @@ fmi_function! {
 }
 
 fmi_function! {
-    fn fmi2SerializeFMUstate(c, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) [mask::FMU_STATE] |inst| {
+    fn fmi2SerializeFMUstate(c, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status [mask::FMU_STATE] |inst| {
         // SAFETY: serializedState holds `size` bytes (the host's buffer).
         unsafe { serialize_fmu_state(inst, FMUstate, serializedState as *mut u8, size, "fmi2SerializedFMUstateSize") }
     }
@@ -244,7 +244,7 @@ fmi_function! {
 fmi_function! {
     /// The bytes are checked as fmi2SetFMUstate would check the state: a
     /// state that is not one of this model's is refused here.
-    fn fmi2DeSerializeFMUstate(c, serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) [mask::FMU_STATE] |inst| {
+    fn fmi2DeSerializeFMUstate(c, serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) -> fmi2Status [mask::FMU_STATE] |inst| {
         // SAFETY: serializedState holds `size` bytes.
         let bytes = unsafe { arg::slice(serializedState as *const u8, size, "serializedState")? };
         // SAFETY: FMUstate points to the host's fmi2FMUstate variable.
@@ -264,13 +264,13 @@ fmi_function! {
         _nKnown: usize,
         _dvKnown: *const fmi2Real,
         _dvUnknown: *mut fmi2Real,
-    ) [mask::GET_DIRECTIONAL_DERIVATIVE] |_inst| {
+    ) -> fmi2Status [mask::GET_DIRECTIONAL_DERIVATIVE] |_inst| {
         Err(FmiError::Unsupported("modelDescription.xml declares providesDirectionalDerivative = false"))
     }
 }
 
 fmi_function! {
-    fn fmi2SetRealInputDerivatives(c, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) [mask::SET_REAL_INPUT_DERIVATIVES] |inst| {
+    fn fmi2SetRealInputDerivatives(c, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status [mask::SET_REAL_INPUT_DERIVATIVES] |inst| {
         // SAFETY: vr, order and value are arrays of nvr elements.
         let (vrs, orders, vals) = unsafe { (arg::slice(vr, nvr, "vr[]")?, arg::slice(order, nvr, "order[]")?, arg::slice(value, nvr, "value[]")?) };
         inst.set_input_derivatives(vrs, orders, vals)
@@ -281,7 +281,7 @@ fmi_function! {
     /// maxOutputDerivativeOrder = 1: the exact first derivatives the model
     /// has (Instance::output_derivatives); any other output or order is an
     /// error naming the variable.
-    fn fmi2GetRealOutputDerivatives(c, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) [mask::GET_REAL_OUTPUT_DERIVATIVES] |inst| {
+    fn fmi2GetRealOutputDerivatives(c, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status [mask::GET_REAL_OUTPUT_DERIVATIVES] |inst| {
         // SAFETY: vr, order and value are arrays of nvr elements.
         let (vrs, orders, out) = unsafe { (arg::slice(vr, nvr, "vr[]")?, arg::slice(order, nvr, "order[]")?, arg::slice_mut(value, nvr, "value[]")?) };
         inst.output_derivatives(FmiType::Real, vrs, orders, |i, x| out[i] = x)
@@ -291,14 +291,14 @@ fmi_function! {
 // ---- stepping ------------------------------------------------------------------
 
 fmi_function! {
-    fn fmi2DoStep(c, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, _noSetFMUStatePriorToCurrentPoint: fmi2Boolean) [mask::DO_STEP] |inst| {
+    fn fmi2DoStep(c, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, _noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> fmi2Status [mask::DO_STEP] |inst| {
         inst.do_step(currentCommunicationPoint, communicationStepSize)
     }
 }
 
 fmi_function! {
     /// Never reached in a valid sequence: no step is ever in progress (see the mask's note).
-    fn fmi2CancelStep(c) [mask::CANCEL_STEP] |_inst| {
+    fn fmi2CancelStep(c) -> fmi2Status [mask::CANCEL_STEP] |_inst| {
         Ok(Status::OK)
     }
 }
@@ -324,14 +324,14 @@ fn no_status(kind: c_int, why: impl Into<String>) -> FmiError {
 }
 
 fmi_function! {
-    fn fmi2GetStatus(c, s: fmi2StatusKind, value: *mut fmi2Status) [mask::GET_STATUS] |inst| {
+    fn fmi2GetStatus(c, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status [mask::GET_STATUS] |inst| {
         // SAFETY: value points to the host's variable.
         unsafe { get_status(inst, value, |_| Err(no_status(s, NO_ASYNC))) }
     }
 }
 
 fmi_function! {
-    fn fmi2GetRealStatus(c, s: fmi2StatusKind, value: *mut fmi2Real) [mask::GET_STATUS] |inst| {
+    fn fmi2GetRealStatus(c, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status [mask::GET_STATUS] |inst| {
         // SAFETY: value points to the host's variable.
         unsafe {
             get_status(inst, value, |inst| match s {
@@ -343,14 +343,14 @@ fmi_function! {
 }
 
 fmi_function! {
-    fn fmi2GetIntegerStatus(c, s: fmi2StatusKind, value: *mut fmi2Integer) [mask::GET_STATUS] |inst| {
+    fn fmi2GetIntegerStatus(c, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status [mask::GET_STATUS] |inst| {
         // SAFETY: value points to the host's variable.
         unsafe { get_status(inst, value, |_| Err(no_status(s, "FMI 2.0 defines no Integer status"))) }
     }
 }
 
 fmi_function! {
-    fn fmi2GetBooleanStatus(c, s: fmi2StatusKind, value: *mut fmi2Boolean) [mask::GET_STATUS] |inst| {
+    fn fmi2GetBooleanStatus(c, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status [mask::GET_STATUS] |inst| {
         // SAFETY: value points to the host's variable.
         unsafe {
             get_status(inst, value, |_| match s {
@@ -363,7 +363,7 @@ fmi_function! {
 }
 
 fmi_function! {
-    fn fmi2GetStringStatus(c, s: fmi2StatusKind, value: *mut fmi2String) [mask::GET_STATUS] |inst| {
+    fn fmi2GetStringStatus(c, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status [mask::GET_STATUS] |inst| {
         // SAFETY: value points to the host's variable.
         unsafe { get_status(inst, value, |_| Err(no_status(s, NO_ASYNC))) }
     }
