@@ -84,6 +84,8 @@ pub enum FmiError {
     InputNotFinite { vr: u32, name: &'static str, value: f64 },
     #[error("'{name}' (vr {vr}): outputs are not available: the instance was not initialized")]
     NotInitialized { vr: u32, name: &'static str },
+    #[error("the instance has no run: it was not initialized")]
+    NoRun,
     #[error(transparent)]
     Param(#[from] ParamError),
     #[error("'{name}' (vr {vr}) is not an input")]

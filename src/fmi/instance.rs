@@ -94,6 +94,16 @@ impl Snapshot {
     }
 }
 
+/// The instance's run: built once the settings are complete (Initialization
+/// Mode), dropped when they change before initialization ends.
+enum Run {
+    /// No run of the current settings. `cache` is the model of the last run,
+    /// reused while the parameters are the same (a pure function of them).
+    Unbuilt { cache: Option<Arc<Model>> },
+    /// The run of the current settings and its outputs at the current time.
+    Ready { sim: Simulation, out: Outputs },
+}
+
 /// What a value reference names in an interface.
 #[derive(Clone, Copy)]
 enum Target {
@@ -118,13 +128,8 @@ pub struct Instance {
     /// freed with it, so that the library keeps no heap memory of its own.
     table: Table,
     s: Settings,
-    /// The run, once initialized; also the cache of the model, reused while
-    /// the parameters do not change.
-    sim: Option<Simulation>,
-    /// Parameters or inputs changed since `sim` was built (before initialization ends).
-    dirty: bool,
-    /// Outputs at the current time, valid when `sim` is built and not dirty.
-    out: Outputs,
+    /// The run of the settings, once built.
+    run: Run,
     /// The FMU states handed out and not yet freed; fmi2FreeInstance frees
     /// the rest. The host's fmi2FMUstate is the address of one of them.
     // Boxed so that the address a host holds stays put while the Vec grows.
@@ -146,9 +151,7 @@ impl Instance {
             ium: None,
             s: Settings::instantiated(&table),
             table,
-            sim: None,
-            dirty: true,
-            out: Outputs::default(),
+            run: Run::Unbuilt { cache: None },
             states: Vec::new(),
         }
     }
@@ -221,21 +224,50 @@ impl Instance {
 
     /// The FMU's time [s]: the start time plus the run's time since the start.
     pub(crate) fn time(&self) -> f64 {
-        match &self.sim {
-            Some(s) if !self.dirty => s.start_time() + s.time(),
-            _ => self.s.start_time,
+        match &self.run {
+            Run::Ready { sim, .. } => sim.start_time() + sim.time(),
+            Run::Unbuilt { .. } => self.s.start_time,
         }
     }
 
-    pub(crate) fn initialized(&self) -> bool {
-        self.sim.is_some() && !self.dirty
+    /// The run and its outputs; an error before the run is built (which
+    /// the state masks keep from the calls that step).
+    pub(crate) fn ready(&self) -> Result<(&Simulation, &Outputs), FmiError> {
+        match &self.run {
+            Run::Ready { sim, out } => Ok((sim, out)),
+            Run::Unbuilt { .. } => Err(FmiError::NoRun),
+        }
     }
 
-    /// A run for `params` from `t0` with `inputs`, reusing the current run's
-    /// model when its parameters are the same.
+    /// [`Instance::ready`] for changing the run.
+    pub(crate) fn ready_mut(&mut self) -> Result<(&mut Simulation, &mut Outputs), FmiError> {
+        match &mut self.run {
+            Run::Ready { sim, out } => Ok((sim, out)),
+            Run::Unbuilt { .. } => Err(FmiError::NoRun),
+        }
+    }
+
+    /// The run of an instance that is stepping.
+    pub(crate) fn sim_mut(&mut self) -> Result<&mut Simulation, FmiError> {
+        self.ready_mut().map(|(sim, _)| sim)
+    }
+
+    /// Drops the run (the settings changed); its model stays as the cache.
+    fn unbuild(&mut self) {
+        if let Run::Ready { sim, .. } = &self.run {
+            self.run = Run::Unbuilt { cache: Some(Arc::clone(sim.model())) };
+        }
+    }
+
+    /// A run for `params` from `t0` with `inputs`, reusing the current or
+    /// cached model when its parameters are the same.
     fn new_run(&self, params: &ParamSet, t0: f64, inputs: Inputs) -> Result<Simulation, crate::core::ParamError> {
-        let model = match &self.sim {
-            Some(s) if s.model().params == params.params => Arc::clone(s.model()),
+        let current = match &self.run {
+            Run::Ready { sim, .. } => Some(sim.model()),
+            Run::Unbuilt { cache } => cache.as_ref(),
+        };
+        let model = match current {
+            Some(m) if m.params == params.params => Arc::clone(m),
             _ => Arc::new(Model::new(&params.params)?),
         };
         Ok(Simulation::new(model, params.seed, t0, inputs))
@@ -243,10 +275,15 @@ impl Instance {
 
     /// Builds the run from the parameters and inputs if they changed: static
     /// equilibrium at the start time, outputs computed.
-    fn ensure_sim(&mut self) -> Result<(), FmiError> {
-        if self.initialized() {
-            return Ok(());
+    fn ensure_sim(&mut self) -> Result<(&mut Simulation, &mut Outputs), FmiError> {
+        if let Run::Unbuilt { .. } = self.run {
+            self.build()?;
         }
+        self.ready_mut()
+    }
+
+    /// Builds the run of the settings ([`Instance::ensure_sim`]).
+    fn build(&mut self) -> Result<(), FmiError> {
         let tol = time_tol(&self.s.params.params);
         resolvable("startTime", self.s.start_time, tol)?;
         if let Some(stop) = self.s.stop_time {
@@ -260,15 +297,8 @@ impl Instance {
         if !out.is_finite() {
             return Err(FmiError::InitialNotFinite(format!("{out:?}")));
         }
-        self.sim = Some(sim);
-        self.out = out;
-        self.dirty = false;
+        self.run = Run::Ready { sim, out };
         Ok(())
-    }
-
-    /// The run of an instance that is stepping.
-    pub(crate) fn run(&mut self) -> &mut Simulation {
-        self.sim.as_mut().expect("an initialized instance has a run")
     }
 
     // ---- life cycle ---------------------------------------------------
@@ -289,7 +319,7 @@ impl Instance {
         }
         self.s.start_time = start;
         self.s.stop_time = stop;
-        self.dirty = true;
+        self.unbuild();
         let h = self.s.params.params.h;
         self.event(|| {
             format!(
@@ -312,14 +342,14 @@ impl Instance {
     /// torque's static equilibrium) is refused, and the instance keeps no
     /// run of it.
     pub fn exit_initialization_mode(&mut self) -> Result<Status, FmiError> {
-        self.ensure_sim()?;
-        let sim = self.sim.as_ref().expect("an initialized instance has a run");
+        let (sim, out) = self.ensure_sim()?;
+        let w = out.pinion.omega;
         if let Err(e) = physical_range(sim.model(), sim.state_now()) {
-            self.dirty = true;
+            self.unbuild();
             return Err(FmiError::InitialOutOfRange(e));
         }
         self.s.state = self.iface.stepping();
-        let (t, w) = (self.time(), self.out.pinion.omega);
+        let t = self.time();
         self.event(|| format!("initialized at t = {t} s, static equilibrium at pinion speed {w} rad/s"));
         Ok(Status::OK)
     }
@@ -336,8 +366,7 @@ impl Instance {
     /// parameters, reused if they are equal).
     pub fn reset(&mut self) -> Result<Status, FmiError> {
         self.s = Settings::instantiated(&self.table);
-        self.dirty = true;
-        self.out = Outputs::default();
+        self.unbuild();
         self.log.reset();
         self.event(|| "reset: back to the just-instantiated instance".to_string());
         Ok(Status::OK)
@@ -382,9 +411,9 @@ impl Instance {
 
     /// The current inputs (after initialization: the ramp at the current time).
     pub(crate) fn current_inputs(&self) -> Inputs {
-        match &self.sim {
-            Some(s) if !self.dirty => s.inputs().at(s.time()),
-            _ => self.s.inputs,
+        match &self.run {
+            Run::Ready { sim, .. } => sim.inputs().at(sim.time()),
+            Run::Unbuilt { .. } => self.s.inputs,
         }
     }
 
@@ -407,8 +436,10 @@ impl Instance {
             let x = match v.access {
                 Access::Param { get, .. } => get(&self.s.params),
                 Access::Input { get, .. } => get(&self.current_inputs()),
-                Access::Output(_) if !self.initialized() => return Err(FmiError::NotInitialized { vr, name: v.name }),
-                Access::Output(get) => get(&self.out),
+                Access::Output(get) => match &self.run {
+                    Run::Ready { out, .. } => get(out),
+                    Run::Unbuilt { .. } => return Err(FmiError::NotInitialized { vr, name: v.name }),
+                },
             };
             put(i, x);
         }
@@ -457,19 +488,19 @@ impl Instance {
         }
         if params_changed {
             self.s.params = params;
-            self.dirty = true;
+            self.unbuild();
         }
         if inputs_changed {
             if stepping {
                 // FMI 3.0 has no input derivatives: a set input holds its value.
                 let keep_slopes = self.iface == Interface::Fmi2;
-                let sim = self.run();
+                let (sim, out) = self.ready_mut()?;
                 let du = if keep_slopes { sim.inputs().du } else { Inputs::default() };
                 sim.set_input_ramp(u, du)?;
-                self.out = sim.outputs();
+                *out = sim.outputs();
             } else {
                 self.s.inputs = u;
-                self.dirty = true;
+                self.unbuild();
             }
         }
         Ok(Status::OK)
@@ -522,15 +553,15 @@ impl Instance {
             let Access::Output(_) = v.access else {
                 return Err(FmiError::NotAnOutput { vr, name: v.name });
             };
-            if !self.initialized() {
+            let Run::Ready { out, .. } = &self.run else {
                 return Err(FmiError::NotInitialized { vr, name: v.name });
-            }
+            };
             self.check_intermediate_get(vr, v.name)?;
             if order != 1 {
                 return Err(FmiError::OutputDerivativeOrder { vr, name: v.name, order });
             }
             let d = v.derivative.ok_or(FmiError::NoDerivative { vr, name: v.name })?;
-            put(i, d(&self.out));
+            put(i, d(out));
         }
         Ok(Status::OK)
     }
@@ -538,8 +569,8 @@ impl Instance {
     /// fmi2SetRealInputDerivatives: order 1 only; the ramp starts now.
     pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Result<Status, FmiError> {
         let stepping = self.s.state.is_stepping();
-        let mut du = match &self.sim {
-            Some(s) if stepping => s.inputs().du,
+        let mut du = match &self.run {
+            Run::Ready { sim, .. } if stepping => sim.inputs().du,
             _ => self.s.du,
         };
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
@@ -556,12 +587,12 @@ impl Instance {
             set(&mut du, value);
         }
         if stepping {
-            let sim = self.run();
+            let sim = self.sim_mut()?;
             let u = sim.inputs().at(sim.time());
             sim.set_input_ramp(u, du)?;
         } else {
             self.s.du = du;
-            self.dirty = true;
+            self.unbuild();
         }
         Ok(Status::OK)
     }
@@ -582,8 +613,8 @@ impl Instance {
         if !h.is_finite() || h <= 0.0 {
             return Err(FmiError::StepSize(h));
         }
-        let Some(end) = self.step_end(t_c, h) else { return Ok(None) };
-        let sim = self.sim.as_ref().expect("an initialized instance has a run");
+        let (sim, _) = self.ready()?;
+        let Some(end) = Self::step_end(sim, t_c, h) else { return Ok(None) };
         let steps = end.k.saturating_sub(sim.grid_index());
         if steps > MAX_STEPS_PER_ADVANCE {
             let fmi = self.iface.prefix();
@@ -609,8 +640,7 @@ impl Instance {
     /// step), or at the grid point within [`time_tol`] of it when that grid
     /// point is after the FMU's time. None when that end is not after the
     /// FMU's time beyond rounding (4 ulps): a step of no length.
-    fn step_end(&self, t_c: f64, h: f64) -> Option<GridEnd> {
-        let sim = self.sim.as_ref().expect("an initialized instance has a run");
+    fn step_end(sim: &Simulation, t_c: f64, h: f64) -> Option<GridEnd> {
         let (now, grid_h) = (sim.time(), sim.model().params.h);
         let t = sim.start_time() + now;
         let ahead = h + (t_c - t);
@@ -637,20 +667,22 @@ impl Instance {
     /// Advances the run to `end` with the outputs there; on an error the
     /// run and the outputs stay as they were.
     pub(crate) fn advance_to(&mut self, end: GridEnd) -> Result<(), FmiError> {
-        let sim = self.sim.as_mut().expect("an initialized instance has a run");
-        sim.advance_to_end_outputs(end, &mut self.out)?;
+        let (sim, out) = self.ready_mut()?;
+        sim.advance_to_end_outputs(end, out)?;
         Ok(())
     }
 
     /// The run and the outputs, to go back to when a step fails.
-    pub(crate) fn checkpoint(&self) -> (SimState, Outputs) {
-        (self.sim.as_ref().expect("an initialized instance has a run").state(), self.out)
+    pub(crate) fn checkpoint(&self) -> Result<(SimState, Outputs), FmiError> {
+        self.ready().map(|(sim, out)| (sim.state(), *out))
     }
 
     /// Goes back to a [`Instance::checkpoint`].
     pub(crate) fn rollback(&mut self, cp: (SimState, Outputs)) {
-        self.run().restore(cp.0);
-        self.out = cp.1;
+        if let Run::Ready { sim, out } = &mut self.run {
+            sim.restore(cp.0);
+            *out = cp.1;
+        }
     }
 
     pub fn last_successful_time(&self) -> f64 {
@@ -664,8 +696,8 @@ impl Instance {
     /// refuse (outside the physical range, which fmi2ExitInitializationMode
     /// refuses too) is left out, so that every FMU state handed out restores.
     pub fn snapshot(&self) -> Snapshot {
-        let run = match &self.sim {
-            Some(s) if self.initialized() && check_state(s.model(), &s.state()).is_ok() => Some(s.state()),
+        let run = match &self.run {
+            Run::Ready { sim, .. } if check_state(sim.model(), &sim.state()).is_ok() => Some(sim.state()),
             _ => None,
         };
         Snapshot::new(self.s.clone(), run)
@@ -700,12 +732,8 @@ impl Instance {
         let sim = self.run_of(snap)?;
         self.s = snap.settings.clone();
         match sim {
-            Some(sim) => {
-                self.out = sim.outputs();
-                self.sim = Some(sim);
-                self.dirty = false;
-            }
-            None => self.dirty = true,
+            Some(sim) => self.run = Run::Ready { out: sim.outputs(), sim },
+            None => self.unbuild(),
         }
         let (st, t) = (self.s.state, self.time());
         self.event(|| format!("FMU state restored: {st:?} at t = {t} s"));

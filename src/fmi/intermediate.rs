@@ -131,10 +131,10 @@ pub fn do_step(r: &mut Reentrant, t_c: f64, size: f64) -> Result<bool, FmiError>
     };
     let (planned, cp, plan) = r.with(|i| {
         let end = i.plan_step(t_c, size)?;
-        let sim = i.run();
+        let sim = i.sim_mut()?;
         let (t0, h) = (sim.start_time(), sim.model().params.h);
         let plan = Plan { cb, early_return_allowed: i.cs3.early_return_allowed, sample_inputs: i.cs3.samples_inputs(), t0, h };
-        Ok::<_, FmiError>((end, i.checkpoint(), plan))
+        Ok::<_, FmiError>((end, i.checkpoint()?, plan))
     })?;
     let Some(planned) = planned else { return Ok(false) };
     let res = steps(r, &plan, planned);
@@ -150,7 +150,7 @@ pub fn do_step(r: &mut Reentrant, t_c: f64, size: f64) -> Result<bool, FmiError>
 /// The grid points of the step with a callback at each; returns where it ended.
 fn steps(r: &mut Reentrant, p: &Plan, planned: GridEnd) -> Result<GridEnd, FmiError> {
     let mut end = planned;
-    let mut k = r.with(|i| i.run().grid_index()) + 1;
+    let mut k = r.with(|i| i.ready().map(|(sim, _)| sim.grid_index()))? + 1;
     while k <= end.k {
         let t_k = k as f64 * p.h;
         if p.sample_inputs {
@@ -190,19 +190,18 @@ fn step_finished(r: &mut Reentrant, p: &Plan, t: f64, can: bool) -> Result<Optio
 /// since the start `t_to` [s]: the host sets the inputs at `t_to`, and the
 /// step takes them linear between their values at the grid point and there.
 fn sample_inputs(r: &mut Reentrant, p: &Plan, k_from: u64, t_to: f64) -> Result<(), FmiError> {
-    let target = r.with(|i| i.run().inputs().at(t_to));
+    let target = r.with(|i| i.ready().map(|(sim, _)| sim.inputs().at(t_to)))?;
     let ium = Ium { time: p.t0 + t_to, set_requested: true, get_allowed: false, target };
     let (got, _) = call(r, p.cb, ium, false, false)?;
     let t_from = k_from as f64 * p.h;
     r.with(|i| {
-        let sim = i.run();
+        let sim = i.sim_mut()?;
         let u = sim.inputs().at(t_from);
         let dt = t_to - t_from;
         let v = got.target;
         let du = Inputs { t_in: (v.t_in - u.t_in) / dt, t_load: (v.t_load - u.t_load) / dt, omega_in: (v.omega_in - u.omega_in) / dt };
-        sim.set_input_ramp_at(t_from, u, du)
-    })?;
-    Ok(())
+        sim.set_input_ramp_at(t_from, u, du).map_err(FmiError::from)
+    })
 }
 
 /// One call of the host's callback in Intermediate Update Mode: returns
