@@ -25,8 +25,9 @@
 
 use super::error::ParamError;
 use super::excitation::{sin_cos_turns, NoiseCache, Realisation, SamplePos, Source};
-use super::geometry::{floor_split, Geometry, MAX_PAIRS};
-use super::math;
+use super::geometry::{Geometry, MAX_PAIRS};
+pub use super::inputs::{InputRamp, Inputs};
+use super::math::{self, floor_split};
 use super::params::{DriveMode, FrictionDirection, Params};
 use super::stiffness::{mean_mesh_stiffness, PairTable};
 
@@ -50,32 +51,6 @@ pub const VXG: usize = 9;
 pub const VYG: usize = 10;
 pub const WG: usize = 11;
 pub const TIN: usize = 12;
-
-/// External inputs.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Inputs {
-    /// Drive torque on the pinion (torque-driven mode) [N m].
-    pub t_in: f64,
-    /// Load torque on the gear, opposing its rotation when positive [N m].
-    pub t_load: f64,
-    /// Speed of the input shaft's far end (speed-driven mode) [rad/s].
-    pub omega_in: f64,
-}
-
-impl Inputs {
-    pub fn is_finite(&self) -> bool {
-        self.t_in.is_finite() && self.t_load.is_finite() && self.omega_in.is_finite()
-    }
-}
-
-/// Inputs as first-order polynomials in time about t_ref (FMI
-/// fmi2SetRealInputDerivatives): u(t) = u + du (t - t_ref).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct InputRamp {
-    pub t_ref: f64,
-    pub u: Inputs,
-    pub du: Inputs,
-}
 
 impl InputRamp {
     /// Constant inputs.

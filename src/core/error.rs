@@ -2,8 +2,19 @@
 //! cannot go on ([`SimError`]). Each message says what was wrong and what is
 //! allowed.
 
-use super::dynamics::Inputs;
+use super::inputs::Inputs;
 use std::fmt;
+
+/// A number of grid steps for a message; [`u64::MAX`] stands for a count
+/// beyond 2^52 ([`super::math::WHOLE`]), where
+/// [`super::integrator::grid_target`] stops counting.
+pub fn steps_text(steps: u64) -> String {
+    if steps == u64::MAX {
+        "more than 2^52".to_string()
+    } else {
+        steps.to_string()
+    }
+}
 
 /// A number for a message: to 12 significant digits, as written in a
 /// program for ordinary sizes, in exponent notation below 1e-4 and from 1e9
@@ -93,7 +104,7 @@ pub enum SimError {
     TimeBackwards { from: f64, to: f64 },
     #[error(
         "the advance needs {} grid steps of solver.h = {} s; at most {max} are taken in one call ({} s at this step): advance in shorter pieces",
-        if *.steps == u64::MAX { "more than 2^52".to_string() } else { .steps.to_string() },
+        steps_text(*.steps),
         Num(*.h),
         Num(*.max as f64 * .h)
     )]

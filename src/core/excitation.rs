@@ -11,7 +11,7 @@
 //! order in which samples are asked for, so results do not depend on the
 //! communication step, on saving and restoring the state, or on threads.
 
-use super::geometry::floor_split;
+use super::math::floor_split;
 use super::normal::standard_normal;
 use super::params::Params;
 use rand::rngs::Xoshiro256PlusPlus;

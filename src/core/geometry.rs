@@ -11,7 +11,7 @@
 //! Geometry and Applied Theory*, ch. 10 (contact ratio, path of contact).
 
 use super::error::ParamError;
-use super::math::{acos, cbrt, cos, sin, tan};
+use super::math::{acos, cbrt, cos, floor_split, sin, tan};
 use super::params::Params;
 use std::f64::consts::PI;
 
@@ -21,23 +21,6 @@ pub const MAX_PAIRS: usize = 3;
 /// Involute function inv(a) = tan(a) - a.
 pub fn inv(a: f64) -> f64 {
     tan(a) - a
-}
-
-/// floor(x) as (f64, i64) without a libm call (the x86-64 baseline has no
-/// `roundsd`, so `f64::floor` is a call into libm on the hot path). Equal to
-/// `(x.floor(), x.floor() as i64)` for |x| < 2^52, except that -0.0 gives
-/// +0.0; beyond that x is already whole and is returned as is (NaN too, with
-/// the saturating `as` conversion for the integer).
-#[inline(always)]
-pub fn floor_split(x: f64) -> (f64, i64) {
-    if x.abs() < 4_503_599_627_370_496.0 {
-        // SAFETY: |x| < 2^52 and not NaN, so x truncates to an i64 exactly.
-        let i: i64 = unsafe { x.to_int_unchecked() };
-        let i = i - ((i as f64) > x) as i64;
-        (i as f64, i)
-    } else {
-        (x, x as i64)
-    }
 }
 
 /// Inverse of the involute function by Newton's method (|error| < 1e-15 rad).

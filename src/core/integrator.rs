@@ -115,7 +115,7 @@ pub fn rk4_step_of(m: &Model, r: &Realisation, t: f64, y: &State, h: f64, u: &In
 #[inline(always)]
 fn next_break(m: &Model, t: f64, y: &State, eps: f64) -> f64 {
     let dt_noise = m.params.noise_dt;
-    let (i_f, _) = super::geometry::floor_split((t + eps) * m.inv_noise_dt());
+    let (i_f, _) = super::math::floor_split((t + eps) * m.inv_noise_dt());
     let mut tau = (i_f + 1.0) * dt_noise - t;
     let v = m.geo.pinion.r_b * y[WP]; // roll speed [m/s]
     if v.is_finite() && v.abs() > 0.0 {
@@ -123,7 +123,7 @@ fn next_break(m: &Model, t: f64, y: &State, eps: f64) -> f64 {
         // Roll distance a little ahead (behind) in the direction of motion, so
         // that a boundary reached at the end of the previous piece is passed.
         let u = m.geo.pinion.r_b * y[TP] + eps * v;
-        let (cyc, _) = super::geometry::floor_split(u * m.inv_p_b());
+        let (cyc, _) = super::math::floor_split(u * m.inv_p_b());
         let psi = u - cyc * p_b;
         let exit = m.psi_exit();
         let d = if v > 0.0 {
@@ -417,8 +417,8 @@ fn grid_steps(m: &Model, r: &Realisation, st: &mut SimState, noise: &mut NoiseCa
 pub fn grid_target(tau: f64, h: f64) -> (u64, bool) {
     let tol = GRID_TOL * h;
     let reach = tau + tol;
-    let (mut kf, _) = super::geometry::floor_split(reach / h);
-    if kf.is_nan() || kf >= 4_503_599_627_370_496.0 {
+    let (mut kf, _) = super::math::floor_split(reach / h);
+    if kf.is_nan() || kf >= super::math::WHOLE {
         return (u64::MAX, false);
     }
     // The quotient is within an ulp: correct it with the grid's own

@@ -12,6 +12,27 @@
 //! compiler. clippy.toml refuses the standard library's own transcendental
 //! functions in the core and the FMI layer.
 
+/// 2^52: every double of at least this magnitude is a whole number (the
+/// limit of [`floor_split`], and of grid indices that count steps exactly).
+pub const WHOLE: f64 = 4_503_599_627_370_496.0;
+
+/// floor(x) as (f64, i64) without a libm call (the x86-64 baseline has no
+/// `roundsd`, so `f64::floor` is a call into libm on the hot path). Equal to
+/// `(x.floor(), x.floor() as i64)` for |x| < 2^52 ([`WHOLE`]), except that -0.0 gives
+/// +0.0; beyond that x is already whole and is returned as is (NaN too, with
+/// the saturating `as` conversion for the integer).
+#[inline(always)]
+pub fn floor_split(x: f64) -> (f64, i64) {
+    if x.abs() < WHOLE {
+        // SAFETY: |x| < 2^52 and not NaN, so x truncates to an i64 exactly.
+        let i: i64 = unsafe { x.to_int_unchecked() };
+        let i = i - ((i as f64) > x) as i64;
+        (i as f64, i)
+    } else {
+        (x, x as i64)
+    }
+}
+
 /// sin x, x in rad.
 #[inline]
 pub fn sin(x: f64) -> f64 {

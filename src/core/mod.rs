@@ -6,6 +6,7 @@ pub mod dynamics;
 pub mod error;
 pub mod excitation;
 pub mod geometry;
+pub mod inputs;
 pub mod integrator;
 pub mod math;
 pub mod normal;

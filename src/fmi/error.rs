@@ -9,7 +9,7 @@ use super::state_bytes::StateError;
 use super::table::FmiType;
 use super::types::Status;
 use super::uri::UriError;
-use crate::core::error::Num;
+use crate::core::error::{steps_text, Num};
 use crate::core::integrator::{OutOfRange, StateInvalid};
 use crate::core::{Inputs, ParamError, SimError};
 use std::ffi::c_int;
@@ -117,7 +117,7 @@ pub enum FmiError {
     #[error(
         "communicationStepSize = {} s needs {} steps of solver.h = {} s; at most {max} are taken in one {fmi}DoStep ({} s at this step): step in shorter pieces",
         Num(*.size),
-        if *.steps == u64::MAX { "more than 2^52".to_string() } else { .steps.to_string() },
+        steps_text(*.steps),
         Num(*.h),
         Num(*.max as f64 * .h)
     )]
