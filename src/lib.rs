@@ -12,5 +12,6 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(clippy::undocumented_unsafe_blocks)]
 
+pub mod codec;
 pub mod core;
 pub mod fmi;

@@ -8,9 +8,9 @@
 #![allow(non_snake_case, non_upper_case_globals)] // the names are the standard's
 
 use super::boundary::{arg, fmi_function, guard};
+use super::callback::Cs3;
 use super::error::FmiError;
 use super::instance::Instance;
-use super::intermediate::Cs3;
 use super::log::{Callback, Cat, Logger};
 use super::machine::{mask, Interface};
 use super::shared::{free_instance, get_values, serialize_fmu_state, set_debug_logging, set_values};

@@ -13,9 +13,10 @@
 #![allow(non_snake_case, non_upper_case_globals)] // the names are the standard's
 
 use super::boundary::{arg, call_reentrant, fmi_function, guard, Reentrant};
+use super::callback::Cs3;
 use super::error::FmiError;
 use super::instance::Instance;
-use super::intermediate::{self, Cs3};
+use super::intermediate;
 use super::log::{Callback, Cat, Logger};
 use super::machine::{mask3, Interface, ModelState};
 use super::shared::{free_instance, get_values, serialize_fmu_state, set_debug_logging, set_values};

@@ -12,10 +12,11 @@
 //! fmi2Reset goes back to [`Settings::instantiated`], and the serialized
 //! state ([`super::state_bytes`]) writes the two.
 
+use super::callback::{Cs3, Ium};
 use super::error::{FmiError, IntermediateWhy};
-use super::intermediate::{Cs3, Ium};
 use super::log::{Cat, Logger};
 use super::machine::{Interface, Mask, ModelState};
+use super::snapshot::{Settings, Snapshot};
 use super::table::{self, FmiType, Table, TIME_NAME, TIME_VR};
 use super::types::Status;
 use crate::core::integrator::{check_state, physical_range, GridEnd, GRID_TOL, MAX_STEPS_PER_ADVANCE};
@@ -52,50 +53,11 @@ fn resolvable(what: &'static str, t: f64, tol: f64) -> Result<(), FmiError> {
     Ok(())
 }
 
-/// What the host has set: the state in the state machine, the parameters,
-/// the inputs and their derivatives as set before initialization, and the
-/// experiment.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Settings {
-    pub state: ModelState,
-    pub params: ParamSet,
-    pub inputs: Inputs,
-    pub du: Inputs,
-    pub start_time: f64,
-    pub stop_time: Option<f64>,
-}
-
-impl Settings {
-    /// A just-instantiated instance's: the defaults of the variable table.
-    pub fn instantiated(t: &Table) -> Settings {
-        Settings {
-            state: ModelState::Instantiated,
-            params: ParamSet::DEFAULT,
-            inputs: t.start_inputs,
-            du: Inputs::default(),
-            start_time: 0.0,
-            stop_time: None,
-        }
-    }
-}
-
-/// An FMU state (fmi2FMUstate): the settings and, once initialized, the run.
-/// The instance owns every FMU state it hands out ([`Instance::states`]).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Snapshot {
-    pub settings: Settings,
-    /// The run's state (its input ramp holds the current inputs).
-    pub run: Option<SimState>,
-}
-
-impl Snapshot {
-    pub fn new(settings: Settings, run: Option<SimState>) -> Snapshot {
-        Snapshot { settings, run }
-    }
-}
-
 /// The instance's run: built once the settings are complete (Initialization
 /// Mode), dropped when they change before initialization ends.
+// One per instance, built once and stepped in place: boxing the run would
+// only add an indirection to every DoStep.
+#[allow(clippy::large_enum_variant)]
 enum Run {
     /// No run of the current settings. `cache` is the model of the last run,
     /// reused while the parameters are the same (a pure function of them).

@@ -28,6 +28,7 @@
 //! included; the lookup by value reference is a compile-time constant.
 
 pub mod boundary;
+pub mod callback;
 pub mod error;
 pub mod fmi2;
 pub mod fmi3;
@@ -38,6 +39,7 @@ pub mod machine;
 pub mod model_description;
 pub mod model_description3;
 pub mod shared;
+pub mod snapshot;
 pub mod state_bytes;
 pub mod table;
 pub mod types;

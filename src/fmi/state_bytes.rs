@@ -20,8 +20,9 @@
 //!
 //! Every f64 is stored bit-exactly, so a deserialized state replays bitwise.
 
-use super::instance::{Settings, Snapshot};
 use super::machine::{Interface, ModelState};
+use super::snapshot::{Settings, Snapshot};
+use crate::codec::{LeReader, LeWriter};
 use crate::core::dynamics::{InputRamp, N_STATE};
 use crate::core::registry::parameters;
 use crate::core::{Inputs, ParamError, ParamSet, SimState};
@@ -78,58 +79,42 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
     h
 }
 
-struct Writer(Vec<u8>);
-
-impl Writer {
-    fn f(&mut self, v: f64) {
-        self.0.extend_from_slice(&v.to_bits().to_le_bytes());
-    }
-    fn u8(&mut self, v: u8) {
-        self.0.push(v);
-    }
-    fn u32(&mut self, v: u32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn u64(&mut self, v: u64) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn inputs(&mut self, u: &Inputs) {
-        self.f(u.t_in);
-        self.f(u.t_load);
-        self.f(u.omega_in);
-    }
+fn write_inputs(w: &mut LeWriter, u: &Inputs) {
+    w.f64(u.t_in);
+    w.f64(u.t_load);
+    w.f64(u.omega_in);
 }
 
 /// The bytes of `snap`, tagged with `guid`.
 pub fn serialize(snap: &Snapshot, guid: &str) -> Vec<u8> {
     let s = &snap.settings;
-    let mut w = Writer(Vec::with_capacity(1024));
-    w.0.extend_from_slice(MAGIC);
+    let mut w = LeWriter::with_capacity(1024);
+    w.bytes(MAGIC);
     w.u32(FORMAT_VERSION);
     w.u64(0); // total length, patched below
-    w.0.extend_from_slice(&(guid.len() as u16).to_le_bytes());
-    w.0.extend_from_slice(guid.as_bytes());
+    w.u16(guid.len() as u16);
+    w.bytes(guid.as_bytes());
     w.u8(s.state as u8);
     w.u32(parameters().count() as u32);
     for v in parameters() {
-        w.f(v.param_value(&s.params).unwrap_or(f64::NAN));
+        w.f64(v.param_value(&s.params).unwrap_or(f64::NAN));
     }
-    w.inputs(&s.inputs);
-    w.inputs(&s.du);
-    w.f(s.start_time);
+    write_inputs(&mut w, &s.inputs);
+    write_inputs(&mut w, &s.du);
+    w.f64(s.start_time);
     w.u8(s.stop_time.is_some() as u8);
-    w.f(s.stop_time.unwrap_or(0.0));
+    w.f64(s.stop_time.unwrap_or(0.0));
     let none = SimState { t0: 0.0, k: 0, y: [0.0; N_STATE], t: 0.0, y_now: [0.0; N_STATE], inputs: InputRamp::default() };
     let sim = snap.run.unwrap_or(none);
     w.u8(snap.run.is_some() as u8);
-    w.f(sim.t0);
+    w.f64(sim.t0);
     w.u64(sim.k);
-    sim.y.iter().for_each(|&v| w.f(v));
-    w.f(sim.t);
-    sim.y_now.iter().for_each(|&v| w.f(v));
-    w.f(sim.inputs.t_ref);
-    w.inputs(&sim.inputs.u);
-    w.inputs(&sim.inputs.du);
+    sim.y.iter().for_each(|&v| w.f64(v));
+    w.f64(sim.t);
+    sim.y_now.iter().for_each(|&v| w.f64(v));
+    w.f64(sim.inputs.t_ref);
+    write_inputs(&mut w, &sim.inputs.u);
+    write_inputs(&mut w, &sim.inputs.du);
     let len = (w.0.len() + 8) as u64;
     w.0[12..20].copy_from_slice(&len.to_le_bytes());
     let check = fnv1a64(&w.0);
@@ -137,36 +122,24 @@ pub fn serialize(snap: &Snapshot, guid: &str) -> Vec<u8> {
     w.0
 }
 
-struct Reader<'a> {
-    b: &'a [u8],
-    pos: usize,
-}
+/// The codec's reader; a read past the end is [`StateError::Truncated`].
+struct Reader<'a>(LeReader<'a>);
 
 impl Reader<'_> {
     fn take(&mut self, n: usize) -> Result<&[u8], StateError> {
-        if self.b.len() - self.pos < n {
-            return Err(StateError::Truncated(self.b.len()));
-        }
-        let s = &self.b[self.pos..self.pos + n];
-        self.pos += n;
-        Ok(s)
-    }
-    fn array<const N: usize>(&mut self) -> Result<[u8; N], StateError> {
-        let mut a = [0u8; N];
-        a.copy_from_slice(self.take(N)?);
-        Ok(a)
+        self.0.take(n).map_err(|e| StateError::Truncated(e.len))
     }
     fn u8(&mut self) -> Result<u8, StateError> {
-        Ok(self.take(1)?[0])
+        self.0.u8().map_err(|e| StateError::Truncated(e.len))
     }
     fn u16(&mut self) -> Result<u16, StateError> {
-        Ok(u16::from_le_bytes(self.array()?))
+        self.0.u16().map_err(|e| StateError::Truncated(e.len))
     }
     fn u32(&mut self) -> Result<u32, StateError> {
-        Ok(u32::from_le_bytes(self.array()?))
+        self.0.u32().map_err(|e| StateError::Truncated(e.len))
     }
     fn u64(&mut self) -> Result<u64, StateError> {
-        Ok(u64::from_le_bytes(self.array()?))
+        self.0.u64().map_err(|e| StateError::Truncated(e.len))
     }
     fn f(&mut self) -> Result<f64, StateError> {
         Ok(f64::from_bits(self.u64()?))
@@ -207,7 +180,7 @@ fn open<'a>(b: &'a [u8], guid: &str) -> Result<Reader<'a>, StateError> {
     if &b[0..8] != MAGIC {
         return Err(StateError::Magic);
     }
-    let mut head = Reader { b, pos: 8 };
+    let mut head = Reader(LeReader::new(b, 8));
     let version = head.u32()?;
     if version != FORMAT_VERSION {
         return Err(StateError::Version(version));
@@ -217,10 +190,10 @@ fn open<'a>(b: &'a [u8], guid: &str) -> Result<Reader<'a>, StateError> {
         return Err(StateError::Length { declared, given: b.len() });
     }
     let (body, check) = b.split_at(b.len() - 8);
-    if fnv1a64(body) != (Reader { b: check, pos: 0 }).u64()? {
+    if fnv1a64(body) != Reader(LeReader::new(check, 0)).u64()? {
         return Err(StateError::Check);
     }
-    let mut r = Reader { b: body, pos: 20 };
+    let mut r = Reader(LeReader::new(body, 20));
     let n = r.u16()? as usize;
     let g = r.take(n)?;
     if g != guid.as_bytes() {
@@ -281,8 +254,8 @@ pub fn deserialize(b: &[u8], guid: &str, iface: Interface) -> Result<Snapshot, S
     let u = r.inputs("an input")?;
     let du_run = r.inputs("an input derivative")?;
     let run = has_run.then_some(SimState { t0, k, y, t, y_now, inputs: InputRamp { t_ref, u, du: du_run } });
-    if r.pos != r.b.len() {
-        return Err(StateError::Trailing(r.b.len() - r.pos));
+    if r.0.remaining() != 0 {
+        return Err(StateError::Trailing(r.0.remaining()));
     }
     let needs_run = matches!(
         state,
