@@ -250,7 +250,7 @@ fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     if let Some(s) = a.seed {
         p.set(registry::Key::Seed, s as f64)?;
     }
-    run_length((StudyKey::Duration.names(), a.duration), a.interval, p.params.h, Flag)?;
+    run_length((StudyKey::Duration.names(), a.duration), (StudyKey::Interval.names(), a.interval), p.params.h, Flag)?;
     finite(flag(StudyKey::TIn), a.t_in)?;
     let chosen = chosen_outputs(&a.outputs)?;
     let mut inputs = study_inputs(&p.params, a.t_in)?;

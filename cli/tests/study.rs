@@ -4,11 +4,11 @@
 
 use gearpair::core::registry;
 use gearpair::core::Params;
-use gearpair_study::registry::all_names;
 use gearpair_study::report::readout::readout;
 use gearpair_study::report::write_report;
 use gearpair_study::run::channel;
 use gearpair_study::signal::welch;
+use gearpair_study::tables::all_names;
 use gearpair_study::{run_study, Case, Naming, StudyConfig, StudyResult, StudySettings};
 use std::path::PathBuf;
 use std::process::Command;

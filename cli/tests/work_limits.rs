@@ -49,12 +49,18 @@ fn every_front_end_refuses_a_run_too_long_or_too_finely_sampled() {
 fn a_run_at_the_limits_passes_and_one_step_beyond_is_refused() {
     let h = Params::default().h;
     let d = (StudyKey::Duration.names(), MAX_RUN_STEPS as f64 * h);
-    assert!(run_length(d, d.1 / MAX_SAMPLES as f64, h, Naming::Flag).is_ok());
-    let over = run_length((StudyKey::Duration.names(), d.1 * (1.0 + 1e-9)), d.1 / MAX_SAMPLES as f64, h, Naming::Keyword);
+    assert!(run_length(d, (StudyKey::Interval.names(), d.1 / MAX_SAMPLES as f64), h, Naming::Flag).is_ok());
+    let over = run_length(
+        (StudyKey::Duration.names(), d.1 * (1.0 + 1e-9)),
+        (StudyKey::Interval.names(), d.1 / MAX_SAMPLES as f64),
+        h,
+        Naming::Keyword,
+    );
     assert!(matches!(over, Err(SettingsError::Steps { name: "duration", max, .. }) if max == MAX_RUN_STEPS), "{over:?}");
     let interval = MAX_STEPS_PER_ADVANCE as f64 * h;
-    assert!(run_length((StudyKey::Duration.names(), 2.0 * interval), interval, h, Naming::Flag).is_ok());
-    let fine = run_length((StudyKey::Duration.names(), 1.0), 1.0 / (MAX_SAMPLES as f64 + 1.0), h, Naming::Flag);
+    assert!(run_length((StudyKey::Duration.names(), 2.0 * interval), (StudyKey::Interval.names(), interval), h, Naming::Flag).is_ok());
+    let fine =
+        run_length((StudyKey::Duration.names(), 1.0), (StudyKey::Interval.names(), 1.0 / (MAX_SAMPLES as f64 + 1.0)), h, Naming::Flag);
     assert!(matches!(fine, Err(SettingsError::Samples { max: MAX_SAMPLES, .. })), "{fine:?}");
     // The study: the longest record at its 10 us interval, and a discard of one whole advance.
     let at = StudySettings { duration: MAX_SAMPLES as f64 * 1e-5, discard: Some(interval), ..StudySettings::defaults() };

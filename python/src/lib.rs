@@ -31,11 +31,11 @@ use convert::{chosen_outputs, param_set, schedule, signals, study_dict, typed, v
 use error::Error;
 use gearpair::core::registry::{self, Access, Causality, Key, Kind, Var};
 use gearpair::core::{Inputs, Model, ParamSet, T_IN_RATED};
-use gearpair_study::registry::all_names;
 use gearpair_study::report::{write_report, NoFigures};
 use gearpair_study::run::study_inputs;
 use gearpair_study::settings::{finite, run_length, Naming::Keyword};
 use gearpair_study::simulate::{Rows, Signal};
+use gearpair_study::tables::all_names;
 use gearpair_study::{config, run_study, run_study_on, StudyConfig, StudyKey, StudyResult, StudySettings};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -179,7 +179,7 @@ fn simulate<'py>(
     inputs: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (p, model) = param_set(ParamSet::DEFAULT, params)?;
-    run_length((StudyKey::Duration.names(), duration), interval, p.params.h, Keyword).map_err(Error::from)?;
+    run_length((StudyKey::Duration.names(), duration), (StudyKey::Interval.names(), interval), p.params.h, Keyword).map_err(Error::from)?;
     let chosen = chosen_outputs(outputs)?;
     let given = signals(inputs)?;
     let columns = py.detach(move || run_simulation(p, model, chosen, given, duration, interval))?;

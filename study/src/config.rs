@@ -6,7 +6,7 @@
 use crate::error::SettingsError;
 use crate::run::RunSpec;
 use crate::settings::{finite, grid_steps, run_length, Naming, Span};
-use crate::{step, Case, StudyError};
+use crate::{Case, StudyError};
 use gearpair::core::{Key, Model, Params, T_IN_RATED};
 
 /// Speed-regulating load damping of the study [N m s/rad]: the paper runs at
@@ -15,6 +15,12 @@ use gearpair::core::{Key, Model, Params, T_IN_RATED};
 /// lines. c_L = J_g,eq / tau with J_g,eq = I_g + I_p (z_g/z_p)^2 = 0.153 kg m^2
 /// and tau = 50 ms holds the mean speed and leaves every mode above 300 Hz alone.
 pub const STUDY_LOAD_C: f64 = 3.0;
+
+/// Steps the step study tries by default [s]: from 1 us to the paper's 0.15 ms.
+pub const DEFAULT_STEPS: [f64; 9] = [1e-6, 2e-6, 5e-6, 1e-5, 2e-5, 4e-5, 6e-5, 1e-4, PAPER_STEP];
+
+/// The paper's RK4 step (section 4) [s].
+pub const PAPER_STEP: f64 = 0.15e-3;
 
 /// Time history kept for the figures [s].
 pub const SNIPPET: f64 = 0.03;
@@ -171,7 +177,7 @@ impl StudyConfig {
                 nperseg: d.nperseg,
                 t_snippet: SNIPPET,
             },
-            step_sizes: step::DEFAULT_STEPS.to_vec(),
+            step_sizes: DEFAULT_STEPS.to_vec(),
             te_sigma_scan: d.te_sigma_scan,
             calibrate: d.calibration,
             friction_ablation: d.ablation,
@@ -259,7 +265,7 @@ impl TryFrom<Unchecked> for StudyConfig {
             return Err(SettingsError::Tol { name: name(StudyKey::Tol) });
         }
         cfg.rel_tol = s.tol;
-        run_length((StudyKey::Duration.names(), s.duration), s.interval, h, naming)?;
+        run_length((StudyKey::Duration.names(), s.duration), (StudyKey::Interval.names(), s.interval), h, naming)?;
         cfg.run.t_record = s.duration;
         cfg.run.dt_sample = s.interval;
         cfg.run.t_in = finite(name(StudyKey::TIn), s.t_in)?;

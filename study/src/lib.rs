@@ -20,6 +20,7 @@
 pub mod cases;
 pub mod config;
 pub mod error;
+pub mod frame;
 pub mod info;
 pub mod iso;
 pub mod paramfile;
@@ -34,6 +35,7 @@ pub mod simulate;
 pub mod step;
 pub mod study;
 pub mod sweep;
+pub mod tables;
 pub mod wire;
 
 pub use cases::Case;

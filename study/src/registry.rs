@@ -12,10 +12,8 @@
 //! means); the checks that make the run's settings out of the unchecked
 //! ones are one `TryFrom` per table (crate::config, crate::sweep).
 
-use crate::settings::Naming;
 use crate::sweep::{Direction, Spacing};
 use crate::Case;
-use std::fmt::Write as _;
 
 /// The type of a setting's value.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -151,6 +149,16 @@ setting_type!(Vec<Case>, Cases);
 setting_type!(Vec<f64>, Reals);
 setting_type!(Spacing, Spacing);
 setting_type!(Direction, Direction);
+
+/// How a message names a setting.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Naming {
+    /// As the command line's flag, `--t-in`.
+    #[default]
+    Flag,
+    /// As the Python keyword argument, `t_in`.
+    Keyword,
+}
 
 /// How a message or a front end names a setting: its command-line flag
 /// (`--t-in`, `--no-step-study`) and its Python keyword (`t_in`, `step_study`).
@@ -288,7 +296,7 @@ macro_rules! settings {
             }
 
             /// The setting's name as `naming` writes it.
-            pub fn name(self, naming: $crate::settings::Naming) -> &'static str {
+            pub fn name(self, naming: $crate::registry::Naming) -> &'static str {
                 <$name as $crate::registry::Table>::row(self).name.get(naming)
             }
         }
@@ -350,92 +358,11 @@ macro_rules! settings {
 pub const T_LOAD: Name = Name { flag: "--t-load", keyword: "t_load" };
 pub const WINDOW: Name = Name { flag: "--window", keyword: "window" };
 
-/// Every name of every table (and [`T_LOAD`], [`WINDOW`]), each once.
-pub fn all_names() -> Vec<Name> {
-    let mut names: Vec<Name> = crate::StudySettings::rows().iter().chain(crate::sweep::SweepSettings::rows()).map(|r| r.name).collect();
-    names.extend([T_LOAD, WINDOW]);
-    let mut seen = Vec::new();
-    names.retain(|n| {
-        let new = !seen.contains(n);
-        seen.push(*n);
-        new
-    });
-    names
-}
-
-/// A table of `rows` in markdown: flag, keyword, type, default, unit, allowed, doc.
-pub fn markdown_table(rows: &[Row]) -> String {
-    let mut s = String::from("| Flag | Python keyword | Type | Default | Unit | Allowed | Description |\n|---|---|---|---|---|---|---|\n");
-    for r in rows {
-        let unit = if r.unit.is_empty() { "-" } else { r.unit };
-        let _ = writeln!(
-            s,
-            "| `{}` | `{}` | {} | {} | {unit} | {} | {} |",
-            r.name.flag,
-            r.name.keyword,
-            r.kind.python().replace('|', "\\|"),
-            r.default_text(),
-            r.allowed,
-            r.doc.trim()
-        );
-    }
-    s
-}
-
-/// docs/settings.md: the tables of the study's and the sweep's settings.
-pub fn markdown() -> String {
-    format!(
-        "# Settings of the study and the sweep\n\n\
-         <!-- generated from study/src/config.rs and study/src/sweep/mod.rs (the settings! tables); \
-         rewrite with: GEARPAIR_WRITE_DOCS=1 cargo test -p gearpair-study --test settings_docs -->\n\n\
-         Each setting is a flag of the command line and a keyword argument of the Python\n\
-         package, with the same default; a bad value is refused with the same message,\n\
-         naming it as the front end does. A switch is on by default; its flag turns it off\n\
-         (`--no-step-study`), its keyword takes `True` or `False`. An unset setting\n\
-         (`None` in Python) is computed as the table says.\n\n\
-         ## `gearpair study`, `gearpair.study(...)`\n\n{}\n\
-         ## `gearpair sweep`, `gearpair.sweep(...)`\n\n{}",
-        markdown_table(crate::StudySettings::rows()),
-        markdown_table(crate::sweep::SweepSettings::rows())
-    )
-}
-
-/// The keyword parameters of `rows` in a Python signature, with their
-/// types and defaults.
-fn python_parameters(rows: &[Row]) -> String {
-    rows.iter().map(|r| format!("    {}: {} = {},\n", r.name.keyword, r.kind.python(), r.python_default())).collect()
-}
-
-/// python/gearpair/__init__.pyi: the package's functions with explicit
-/// keyword parameters, the settings from the tables.
-pub fn pyi() -> String {
-    format!(
-        "# Generated from the settings tables of the study crate (study/src/registry.rs);\n\
-         # rewrite with: GEARPAIR_WRITE_DOCS=1 cargo test -p gearpair-study --test settings_docs\n\
-         from collections.abc import Callable\n\
-         from os import PathLike\n\
-         from typing import Any\n\n\
-         __version__: str\n\n\
-         def parameters() -> list[dict[str, Any]]: ...\n\
-         def inputs() -> list[dict[str, Any]]: ...\n\
-         def outputs() -> list[dict[str, Any]]: ...\n\
-         def simulate(\n    duration: float,\n    interval: float,\n    params: dict[str, float | int | bool] | None = None,\n    \
-         outputs: list[str] | None = None,\n    inputs: dict[str, Any] | None = None,\n) -> dict[str, Any]: ...\n\
-         def study(\n    *,\n    client: Any = None,\n    progress: bool | Callable[[str, int, int], object] = True,\n    \
-         params: dict[str, float | int | bool] | None = None,\n{}    out: str | PathLike[str] | None = None,\n    command: str | None = None,\n\
-         ) -> dict[str, Any]: ...\n\
-         def sweep(\n    *,\n    client: Any = None,\n    progress: bool | Callable[[str, int, int], object] = True,\n    \
-         params: dict[str, float | int | bool] | None = None,\n{}    linear_only: bool = False,\n    out: str | PathLike[str] | None = None,\n    \
-         command: str | None = None,\n) -> dict[str, Any]: ...\n",
-        python_parameters(crate::StudySettings::rows()),
-        python_parameters(crate::sweep::SweepSettings::rows())
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::sweep::SweepSettings;
+    use crate::tables::all_names;
     use crate::StudySettings;
 
     fn check_names<T: Table>() {

@@ -4,20 +4,10 @@
 //! and a keyword `te_sigma_scan`), and a bad one as the front end that
 //! called the check names it ([`Naming`]).
 
-use crate::config::StudyKey;
 use crate::error::SettingsError;
 use crate::registry::Name;
+pub use crate::registry::Naming;
 pub use gearpair::core::integrator::MAX_STEPS_PER_ADVANCE;
-
-/// How a message names a setting.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Naming {
-    /// As the command line's flag, `--t-in`.
-    #[default]
-    Flag,
-    /// As the Python keyword argument, `t_in`.
-    Keyword,
-}
 
 /// The most grid steps of solver.h one run may take (a `simulate`, a study's
 /// record, a sweep's record of one speed): 2^30, about 10,700 s of simulated
@@ -71,13 +61,13 @@ pub fn grid_steps(name: &'static str, seconds: f64, h: f64, span: Span) -> Resul
     }
 }
 
-/// A run of `duration` [s] sampled every `interval` [s] (named as the
-/// study's `interval`) at solver.h = `h` [s], the settings named as `naming` says: both positive and finite, the
+/// A run of `duration` [s] sampled every `interval` [s] (each with its
+/// name) at solver.h = `h` [s], the settings named as `naming` says: both positive and finite, the
 /// run and each interval within the steps allowed, and the samples within
 /// [`MAX_SAMPLES`].
-pub fn run_length(duration: (Name, f64), interval: f64, h: f64, naming: Naming) -> Result<(), SettingsError> {
-    let (d_name, i_name) = (duration.0.get(naming), StudyKey::Interval.name(naming));
-    let (duration, interval) = (seconds(d_name, duration.1)?, seconds(i_name, interval)?);
+pub fn run_length(duration: (Name, f64), interval: (Name, f64), h: f64, naming: Naming) -> Result<(), SettingsError> {
+    let (d_name, i_name) = (duration.0.get(naming), interval.0.get(naming));
+    let (duration, interval) = (seconds(d_name, duration.1)?, seconds(i_name, interval.1)?);
     grid_steps(d_name, duration, h, Span::Run)?;
     grid_steps(i_name, interval, h, Span::Advance)?;
     if duration / interval <= MAX_SAMPLES as f64 {

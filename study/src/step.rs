@@ -12,11 +12,9 @@ use gearpair::core::registry::Key;
 use gearpair::core::{Model, Params, SimError, Simulation};
 use std::sync::Arc;
 
-/// Steps tried by default [s]: from 1 us to the paper's 0.15 ms.
-pub const DEFAULT_STEPS: [f64; 9] = [1e-6, 2e-6, 5e-6, 1e-5, 2e-5, 4e-5, 6e-5, 1e-4, PAPER_STEP];
-
-/// The paper's RK4 step (section 4) [s].
-pub const PAPER_STEP: f64 = 0.15e-3;
+/// The step study's default steps, the default of the study's setting
+/// (from 1 us to the paper's 0.15 ms), and the paper's RK4 step.
+pub use crate::config::{DEFAULT_STEPS, PAPER_STEP};
 
 /// Each step h is compared with a run with h / REF_FACTOR.
 pub const REF_FACTOR: f64 = 8.0;
@@ -144,7 +142,7 @@ fn check(spec: &StepSpec) -> Result<(), StudyError> {
     }
     // The finest run, the reference of the smallest step, bounds the work.
     let h_ref = spec.steps.iter().copied().fold(f64::INFINITY, f64::min) / spec.ref_factor;
-    run_length((WINDOW, spec.t_window), spec.dt_sample, h_ref, Naming::Flag)?;
+    run_length((WINDOW, spec.t_window), (StudyKey::Interval.names(), spec.dt_sample), h_ref, Naming::Flag)?;
     grid_steps(StudyKey::Discard.name(Naming::Flag), spec.t_discard, h_ref, Span::Run)?;
     Ok(())
 }

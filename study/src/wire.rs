@@ -13,38 +13,16 @@
 //! Layout (little-endian): a 4-byte tag, the format number (u32), the
 //! crate version (u32 length, UTF-8), then the fields below.
 
+pub use crate::frame::WireError;
+use crate::frame::{read_outcome, read_params, write_outcome, write_params, Reader, Writer};
 use crate::run::{run_realisation, RunSpec, RunStats, Snippet};
 use crate::signal::Psd;
 use crate::StudyError;
-use gearpair::core::registry::{self, Var};
 use gearpair::core::{Model, ParamSet};
 use std::sync::Arc;
 
 const TASK_TAG: &[u8; 4] = b"GPtk";
 const RESULT_TAG: &[u8; 4] = b"GPrs";
-pub(crate) const FORMAT: u32 = 1;
-const VERSION: &str = env!("CARGO_PKG_VERSION");
-
-/// Bytes that are not a task or a result of this version.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum WireError {
-    #[error("not a GearPair {what}: the bytes do not start with its tag")]
-    Tag { what: &'static str },
-    #[error("a GearPair {what} of format {found}; this version reads format {FORMAT}")]
-    Format { what: &'static str, found: u32 },
-    #[error("a GearPair {what} from version {found}; this is version {VERSION}: run the same gearpair version everywhere")]
-    Version { what: &'static str, found: String },
-    #[error("a GearPair {what} ends early, at byte {at} of {len}")]
-    Truncated { what: &'static str, at: usize, len: usize },
-    #[error("a GearPair {what} has {extra} bytes after its end")]
-    Trailing { what: &'static str, extra: usize },
-    #[error("a GearPair task carries {found} parameters; this version has {expected}")]
-    ParamCount { found: usize, expected: usize },
-    #[error("a GearPair task's parameters: {0}")]
-    Param(#[from] gearpair::core::ParamError),
-    #[error("a GearPair {what} holds a bad value: {detail}")]
-    Value { what: &'static str, detail: &'static str },
-}
 
 /// One realisation to run.
 #[derive(Clone, Debug, PartialEq)]
@@ -58,136 +36,6 @@ pub struct Task {
 /// message and whether the user's input was wrong.
 pub type Outcome = Result<RunStats, (String, bool)>;
 
-pub(crate) struct Writer(pub(crate) Vec<u8>);
-
-impl Writer {
-    pub(crate) fn new(tag: &[u8; 4]) -> Writer {
-        let mut w = Writer(Vec::new());
-        w.0.extend_from_slice(tag);
-        w.u32(FORMAT);
-        w.str(VERSION);
-        w
-    }
-    pub(crate) fn u8(&mut self, x: u8) {
-        self.0.push(x);
-    }
-    pub(crate) fn u32(&mut self, x: u32) {
-        self.0.extend_from_slice(&x.to_le_bytes());
-    }
-    pub(crate) fn u64(&mut self, x: u64) {
-        self.0.extend_from_slice(&x.to_le_bytes());
-    }
-    pub(crate) fn f64(&mut self, x: f64) {
-        self.0.extend_from_slice(&x.to_bits().to_le_bytes());
-    }
-    pub(crate) fn f64s(&mut self, x: &[f64]) {
-        self.u64(x.len() as u64);
-        for &v in x {
-            self.f64(v);
-        }
-    }
-    pub(crate) fn str(&mut self, s: &str) {
-        self.u32(s.len() as u32);
-        self.0.extend_from_slice(s.as_bytes());
-    }
-}
-
-pub(crate) struct Reader<'a> {
-    b: &'a [u8],
-    at: usize,
-    what: &'static str,
-}
-
-impl<'a> Reader<'a> {
-    /// Reads the tag, format and version of a `what`.
-    pub(crate) fn new(b: &'a [u8], tag: &[u8; 4], what: &'static str) -> Result<Reader<'a>, WireError> {
-        if b.get(..4) != Some(tag.as_slice()) {
-            return Err(WireError::Tag { what });
-        }
-        let mut r = Reader { b, at: 4, what };
-        let format = r.u32()?;
-        if format != FORMAT {
-            return Err(WireError::Format { what, found: format });
-        }
-        let version = r.str()?;
-        if version != VERSION {
-            return Err(WireError::Version { what, found: version });
-        }
-        Ok(r)
-    }
-    fn take(&mut self, n: usize) -> Result<&'a [u8], WireError> {
-        let end = self.at.checked_add(n).filter(|&e| e <= self.b.len());
-        let end = end.ok_or(WireError::Truncated { what: self.what, at: self.at, len: self.b.len() })?;
-        let s = &self.b[self.at..end];
-        self.at = end;
-        Ok(s)
-    }
-    fn array<const N: usize>(&mut self) -> Result<[u8; N], WireError> {
-        let mut a = [0u8; N];
-        a.copy_from_slice(self.take(N)?);
-        Ok(a)
-    }
-    pub(crate) fn u8(&mut self) -> Result<u8, WireError> {
-        Ok(self.array::<1>()?[0])
-    }
-    pub(crate) fn u32(&mut self) -> Result<u32, WireError> {
-        Ok(u32::from_le_bytes(self.array()?))
-    }
-    pub(crate) fn u64(&mut self) -> Result<u64, WireError> {
-        Ok(u64::from_le_bytes(self.array()?))
-    }
-    pub(crate) fn usize(&mut self) -> Result<usize, WireError> {
-        usize::try_from(self.u64()?).map_err(|_| WireError::Value { what: self.what, detail: "a count beyond this machine's range" })
-    }
-    pub(crate) fn f64(&mut self) -> Result<f64, WireError> {
-        Ok(f64::from_bits(self.u64()?))
-    }
-    pub(crate) fn f64s(&mut self) -> Result<Vec<f64>, WireError> {
-        let n = self.usize()?;
-        // The bytes must be there before anything is allocated for them.
-        let bytes = self.take(n.checked_mul(8).ok_or(WireError::Truncated { what: self.what, at: self.at, len: self.b.len() })?)?;
-        Ok(bytes.chunks_exact(8).map(|c| f64::from_bits(u64::from_le_bytes(c.try_into().expect("chunks of 8")))).collect())
-    }
-    pub(crate) fn str(&mut self) -> Result<String, WireError> {
-        let n = self.u32()? as usize;
-        let bytes = self.take(n)?;
-        String::from_utf8(bytes.to_vec()).map_err(|_| WireError::Value { what: self.what, detail: "text that is not UTF-8" })
-    }
-    pub(crate) fn end(&self) -> Result<(), WireError> {
-        match self.b.len() - self.at {
-            0 => Ok(()),
-            extra => Err(WireError::Trailing { what: self.what, extra }),
-        }
-    }
-}
-
-fn params() -> impl Iterator<Item = &'static Var> {
-    registry::parameters()
-}
-
-/// Writes the registry's parameter values of `p` (the seed among them).
-pub(crate) fn write_params(w: &mut Writer, p: &ParamSet) {
-    w.u32(params().count() as u32);
-    for v in params() {
-        w.f64(v.param_value(p).unwrap_or(f64::NAN));
-    }
-}
-
-/// Reads what [`write_params`] wrote, each parameter checked against its
-/// kind and bounds.
-pub(crate) fn read_params(r: &mut Reader<'_>) -> Result<ParamSet, WireError> {
-    let n = r.u32()? as usize;
-    let expected = params().count();
-    if n != expected {
-        return Err(WireError::ParamCount { found: n, expected });
-    }
-    let mut p = ParamSet::DEFAULT;
-    for v in params() {
-        v.set_param(&mut p, r.f64()?)?;
-    }
-    Ok(p)
-}
-
 impl Task {
     /// The task as bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
@@ -198,7 +46,7 @@ impl Task {
             w.f64(x);
         }
         w.u64(s.nperseg as u64);
-        w.0
+        w.into_bytes()
     }
 
     /// A task from [`Task::to_bytes`]; every parameter is checked against
@@ -228,44 +76,6 @@ pub fn outcome_to_bytes(o: &Result<RunStats, StudyError>) -> Vec<u8> {
 /// An outcome from [`outcome_to_bytes`].
 pub fn outcome_from_bytes(b: &[u8]) -> Result<Outcome, WireError> {
     read_outcome(b, RESULT_TAG, "result", read_stats)
-}
-
-/// An outcome as bytes under `tag`: 0 and the result as `write` writes
-/// it, or 1, whether the error is the user's, and its message.
-pub(crate) fn write_outcome<T>(tag: &[u8; 4], o: Result<&T, (String, bool)>, write: impl FnOnce(&mut Writer, &T)) -> Vec<u8> {
-    let mut w = Writer::new(tag);
-    match o {
-        Ok(x) => {
-            w.u8(0);
-            write(&mut w, x);
-        }
-        Err((message, user)) => {
-            w.u8(1);
-            w.u8(user as u8);
-            w.str(&message);
-        }
-    }
-    w.0
-}
-
-/// An outcome from [`write_outcome`], its result read by `read`.
-pub(crate) fn read_outcome<T>(
-    b: &[u8],
-    tag: &[u8; 4],
-    what: &'static str,
-    read: impl FnOnce(&mut Reader<'_>) -> Result<T, WireError>,
-) -> Result<Result<T, (String, bool)>, WireError> {
-    let mut r = Reader::new(b, tag, what)?;
-    let out = match r.u8()? {
-        0 => Ok(read(&mut r)?),
-        1 => {
-            let user = r.u8()? != 0;
-            Err((r.str()?, user))
-        }
-        _ => return Err(WireError::Value { what, detail: "an outcome that is neither a result nor an error" }),
-    };
-    r.end()?;
-    Ok(out)
 }
 
 /// Runs the task in `task`, a study's realisation or a sweep's task, and

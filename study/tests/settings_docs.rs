@@ -2,7 +2,7 @@
 //! (study/src/registry.rs): docs/settings.md and the Python package's stub
 //! python/gearpair/__init__.pyi. `GEARPAIR_WRITE_DOCS=1` rewrites them.
 
-use gearpair_study::registry::{markdown, pyi};
+use gearpair_study::tables::{markdown, pyi};
 use std::path::Path;
 
 fn check(relative: &str, want: &str) {

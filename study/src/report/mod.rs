@@ -12,6 +12,7 @@
 
 pub mod consistency;
 pub mod csv;
+pub mod error;
 pub mod findings;
 pub mod format;
 pub mod json;
@@ -22,17 +23,9 @@ pub mod sweep;
 
 use crate::sweep::SweepResult;
 use crate::StudyResult;
+pub use error::ReportError;
 use findings::Analysis;
-use std::path::{Path, PathBuf};
-
-/// Why the report could not be written.
-#[derive(Debug, thiserror::Error)]
-pub enum ReportError {
-    #[error("{}: cannot create the output folder: {source}", .path.display())]
-    Folder { path: PathBuf, source: std::io::Error },
-    #[error("{}: {source}", .path.display())]
-    Write { path: PathBuf, source: std::io::Error },
-}
+use std::path::Path;
 
 /// The figures written into a folder: the SVG files, the PNG copies made,
 /// and the messages of the figures that could not be drawn.

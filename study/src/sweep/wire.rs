@@ -14,7 +14,7 @@
 use super::plan::{SweepTask, TaskResult};
 use super::point::{PointStats, N_METRICS};
 use super::{Leg, SweepError};
-use crate::wire::{read_outcome, read_params, write_outcome, write_params, Reader, WireError, Writer};
+use crate::frame::{read_outcome, read_params, write_outcome, write_params, Reader, WireError, Writer};
 
 const TASK_TAG: &[u8; 4] = b"GPsw";
 const RESULT_TAG: &[u8; 4] = b"GPsr";
@@ -42,7 +42,7 @@ impl SweepTask {
         w.u64(self.cycles as u64);
         w.u64(self.settle_steps);
         w.f64(self.f_static);
-        w.0
+        w.into_bytes()
     }
 
     /// A task from [`SweepTask::to_bytes`]; every parameter is checked
