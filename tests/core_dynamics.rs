@@ -9,7 +9,9 @@
 
 use gearpair::core::dynamics::*;
 use gearpair::core::excitation::NoiseCache;
-use gearpair::core::integrator::{balanced_load_torque, static_equilibrium, SimState};
+use gearpair::core::integrator::{
+    balanced_load_torque, static_equilibrium, static_equilibrium_within, SimState, EQUILIBRIUM_MAX_ITERATIONS,
+};
 use gearpair::core::*;
 use std::sync::Arc;
 
@@ -40,7 +42,7 @@ fn balanced_sim(p: &Params) -> Simulation {
 fn at_rest_mid_single_zone(m: &Model, u: &InputRamp, dy: &[(usize, f64)]) -> SimState {
     let g = &m.geo;
     let psi = g.double_zone() + 0.5 * (g.p_b - g.double_zone());
-    let mut y = static_equilibrium(m, &real(m), 0.0, psi / g.pinion.r_b, 0.0, u);
+    let mut y = static_equilibrium(m, &real(m), 0.0, psi / g.pinion.r_b, 0.0, u).y;
     for &(i, d) in dy {
         y[i] += d;
     }
@@ -417,4 +419,37 @@ fn light_loads_start_in_contact_and_balance_in_proportion() {
         let f_n = share * T_IN / sim.model().geo.pinion.r_b;
         assert!((ms.force / f_n - 1.0).abs() < 0.02, "{share}: static force {} against {f_n}", ms.force);
     }
+}
+
+/// Newton's method at the paper's operating point converges within its
+/// limit; held to one iteration it stops short and says so with the
+/// residual, and the state it gives is the same as far as it went. A drive
+/// torque that opens the mesh into its backlash (-100 N m: its linear
+/// estimate p0/k_m is far inside j) has no gradient in the gear angle and
+/// no equilibrium in Newton's reach: the run reports it (SimError).
+#[test]
+fn newton_names_its_residual_when_it_stops_short_of_equilibrium() {
+    let p = Params::default();
+    let m = Model::new(&p).unwrap();
+    let r = real(&m);
+    let u = InputRamp::constant(Inputs { t_in: T_IN, t_load: 0.0, omega_in: p.omega0 });
+    let full = static_equilibrium(&m, &r, 0.0, 0.0, p.omega0, &u);
+    assert_eq!(full.not_converged, None);
+    assert_eq!(full, static_equilibrium_within(&m, &r, 0.0, 0.0, p.omega0, &u, EQUILIBRIUM_MAX_ITERATIONS));
+    let one = static_equilibrium_within(&m, &r, 0.0, 0.0, p.omega0, &u, 1);
+    let nc = one.not_converged.expect("one Newton iteration is not enough from the linear estimate");
+    assert_eq!(nc.iterations, 1);
+    // The residual is that of the state returned: the pinion's angular
+    // acceleration and the bearings' are not zero yet.
+    let dy = m.rhs(&r, 0.0, &one.y, &u.u, &mut NoiseCache::default()).0;
+    let largest = [dy[VXP], dy[VYP], dy[VXG], dy[VYG], dy[WP]].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    assert_eq!(nc.residual, largest);
+    assert!(nc.residual > 0.0);
+    assert!(one.converged().is_err() && full.converged() == Ok(full.y));
+
+    let reverse = Inputs { t_in: -100.0, ..u.u };
+    let sim = Simulation::new(Arc::new(m.clone()), SEED, 0.0, reverse);
+    let Err(SimError::NoEquilibrium { iterations, residual }) = sim.equilibrium() else { panic!("{:?}", sim.equilibrium()) };
+    assert!(iterations <= EQUILIBRIUM_MAX_ITERATIONS && residual > 1.0, "{iterations} {residual}");
+    assert!(Simulation::new(Arc::new(m), SEED, 0.0, u.u).equilibrium().is_ok());
 }

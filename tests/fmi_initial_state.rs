@@ -75,3 +75,30 @@ fn every_state_handed_out_in_initialization_mode_restores() {
     states_of_initialization_mode_restore(&Fmu::new("init-state"));
     states_of_initialization_mode_restore(&Fmu3::new("init-state3"));
 }
+
+/// A drive torque that opens the mesh into its backlash: Newton's method
+/// finds no equilibrium (tests/core_dynamics.rs). Initialization logs a
+/// warning with the core's message and residual, and the run goes on.
+fn no_equilibrium_is_a_warning<F: Instance>(fmu: &F) {
+    const T_IN_REVERSE: f64 = -100.0;
+    fmu.enter_initialization();
+    assert_eq!(fmu.set_real(&[vr("T_in")], &[T_IN_REVERSE]), OK);
+    assert_eq!(fmu.exit(), OK);
+    let log = fmu.take_log();
+    let u = gearpair::core::Inputs { t_in: T_IN_REVERSE, ..gearpair::core::registry::start_inputs() };
+    let p = gearpair::core::ParamSet::DEFAULT;
+    let sim = gearpair::core::Simulation::from_params(&p.params, p.seed, 0.0, u).unwrap();
+    let core = sim.equilibrium().expect_err("no equilibrium").to_string();
+    assert!(core.contains("residual"), "{core}");
+    assert!(
+        log.iter().any(|e| e.status == WARNING && e.category == "logStatusWarning" && e.message.starts_with(&core)),
+        "{core:?} not in {log:?}"
+    );
+    assert_eq!(fmu.step(0.0, 1e-4), OK, "{:?}", fmu.take_log());
+}
+
+#[test]
+fn no_static_equilibrium_is_a_logged_warning() {
+    no_equilibrium_is_a_warning(&Fmu::new("no-equilibrium"));
+    no_equilibrium_is_a_warning(&Fmu3::new("no-equilibrium3"));
+}

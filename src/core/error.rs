@@ -109,4 +109,9 @@ pub enum SimError {
         Num(*.max as f64 * .h)
     )]
     TooManySteps { steps: u64, max: u64, h: f64 },
+    #[error(
+        "no static equilibrium at the start: Newton's method stopped after {iterations} iterations with the residual {} (the largest acceleration that must vanish, m/s^2 or rad/s^2); the inputs have no equilibrium within its reach (a drive torque that opens the mesh into its backlash?)",
+        Num(*.residual)
+    )]
+    NoEquilibrium { iterations: usize, residual: f64 },
 }

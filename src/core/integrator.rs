@@ -274,7 +274,7 @@ fn start_in_contact(m: &Model, r: &Realisation, t: f64, inp: &Inputs, p0: f64, y
         return;
     }
     let mut d = p0 / m.k_mean;
-    for _ in 0..60 {
+    for _ in 0..CONTACT_DOUBLINGS {
         y[TG] -= d / m.geo.gear.r_b;
         d *= 2.0;
         ms = mesh(y);
@@ -287,12 +287,72 @@ fn start_in_contact(m: &Model, r: &Realisation, t: f64, inp: &Inputs, p0: f64, y
     }
 }
 
+/// The most doublings of the first guess's deflection in [`start_in_contact`]
+/// (2^60 times p0/k_m: any contact a gear pair can reach).
+pub const CONTACT_DOUBLINGS: usize = 60;
+
+/// The most Newton iterations of [`static_equilibrium`]. From the linear
+/// estimate in contact it converges in a few; more means the inputs have no
+/// equilibrium (a load torque and no drive torque) or one beyond reach.
+pub const EQUILIBRIUM_MAX_ITERATIONS: usize = 30;
+
+/// Newton has converged when every step is below this fraction of its
+/// unknown's finite-difference increment (1e-9 m, 1e-9 m / r_bg) [-].
+pub const EQUILIBRIUM_STEP_TOL: f64 = 1e-3;
+
+/// The outcome of [`static_equilibrium`]: the state, and whether Newton's
+/// method converged to it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Equilibrium {
+    /// The equilibrium, or Newton's last iterate when it did not converge.
+    pub y: State,
+    /// None when converged.
+    pub not_converged: Option<NotConverged>,
+}
+
+/// Newton's method stopped without a step below [`EQUILIBRIUM_STEP_TOL`]:
+/// after `iterations`, or at a singular Jacobian.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NotConverged {
+    pub iterations: usize,
+    /// The largest of the accelerations that must vanish at the last
+    /// iterate [m/s^2 or rad/s^2].
+    pub residual: f64,
+}
+
+impl From<NotConverged> for SimError {
+    fn from(nc: NotConverged) -> SimError {
+        SimError::NoEquilibrium { iterations: nc.iterations, residual: nc.residual }
+    }
+}
+
+impl Equilibrium {
+    /// The state, or [`SimError::NoEquilibrium`] when Newton did not converge.
+    pub fn converged(&self) -> Result<State, SimError> {
+        self.not_converged.map_or(Ok(self.y), |nc| Err(nc.into()))
+    }
+}
+
 /// Static equilibrium at t with pinion angle theta_p and speed omega_p: the
 /// translations, the gear angle (and in speed-driven mode the input-shaft
 /// angle) such that the translational accelerations and the pinion's angular
 /// acceleration vanish (in speed-driven mode the gear's too). Newton's method
-/// with a finite-difference Jacobian. Speeds are rigid: omega_g = omega_p r_bp/r_bg.
-pub fn static_equilibrium(m: &Model, r: &Realisation, t: f64, theta_p: f64, omega_p: f64, u: &InputRamp) -> State {
+/// with a finite-difference Jacobian, at most [`EQUILIBRIUM_MAX_ITERATIONS`].
+/// Speeds are rigid: omega_g = omega_p r_bp/r_bg.
+pub fn static_equilibrium(m: &Model, r: &Realisation, t: f64, theta_p: f64, omega_p: f64, u: &InputRamp) -> Equilibrium {
+    static_equilibrium_within(m, r, t, theta_p, omega_p, u, EQUILIBRIUM_MAX_ITERATIONS)
+}
+
+/// [`static_equilibrium`] with at most `max_iterations` Newton iterations.
+pub fn static_equilibrium_within(
+    m: &Model,
+    r: &Realisation,
+    t: f64,
+    theta_p: f64,
+    omega_p: f64,
+    u: &InputRamp,
+    max_iterations: usize,
+) -> Equilibrium {
     let mut y = [0.0; N_STATE];
     y[TP] = theta_p;
     y[WP] = omega_p;
@@ -324,7 +384,10 @@ pub fn static_equilibrium(m: &Model, r: &Realisation, t: f64, theta_p: f64, omeg
         }
         out
     };
-    for _ in 0..30 {
+    let mut iterations = 0;
+    let mut converged = false;
+    while iterations < max_iterations {
+        iterations += 1;
         let r0 = residual(&y);
         let mut jac = SMatrix::<f64, 6, 6>::identity();
         for j in 0..n {
@@ -335,17 +398,25 @@ pub fn static_equilibrium(m: &Model, r: &Realisation, t: f64, theta_p: f64, omeg
                 jac[(i, j)] = (rj[i] - r0[i]) / scale[j];
             }
         }
-        let Some(dx) = jac.lu().solve(&(-r0)) else { break };
+        let Some(dx) = jac.lu().solve(&(-r0)) else {
+            // A singular Jacobian (out of contact): converged if the residual
+            // is within what a step below the tolerance could leave.
+            let reach = (0..n).map(|j| (0..n).map(|i| jac[(i, j)].abs()).fold(0.0, f64::max) * EQUILIBRIUM_STEP_TOL * scale[j]);
+            converged = r0.amax() <= reach.fold(0.0, f64::max);
+            break;
+        };
         let mut small = true;
         for j in 0..n {
             y[unk[j]] += dx[j];
-            small &= dx[j].abs() < 1e-3 * scale[j];
+            small &= dx[j].abs() < EQUILIBRIUM_STEP_TOL * scale[j];
         }
         if small {
+            converged = true;
             break;
         }
     }
-    y
+    let not_converged = (!converged).then(|| NotConverged { iterations, residual: residual(&y).amax() });
+    Equilibrium { y, not_converged }
 }
 
 /// The grid steps up to grid index `k_end`, with a check for divergence
@@ -543,6 +614,8 @@ pub struct Simulation {
     realisation: Realisation,
     state: SimState,
     noise: NoiseCache,
+    /// Whether the run started in static equilibrium ([`Simulation::equilibrium`]).
+    start: Option<NotConverged>,
 }
 
 impl Simulation {
@@ -552,9 +625,20 @@ impl Simulation {
     pub fn new(model: Arc<Model>, seed: u32, t0: f64, inputs: Inputs) -> Simulation {
         let realisation = Realisation::new(&model.params, seed);
         let ramp = InputRamp { t_ref: 0.0, u: inputs, du: Inputs::default() };
-        let y = static_equilibrium(&model, &realisation, 0.0, 0.0, model.params.omega0, &ramp);
+        let eq = static_equilibrium(&model, &realisation, 0.0, 0.0, model.params.omega0, &ramp);
+        let y = eq.y;
         let state = SimState { t0, k: 0, y, t: 0.0, y_now: y, inputs: ramp };
-        Simulation { model, realisation, state, noise: NoiseCache::default() }
+        Simulation { model, realisation, state, noise: NoiseCache::default(), start: eq.not_converged }
+    }
+
+    /// Whether the run started in static equilibrium: Err
+    /// ([`SimError::NoEquilibrium`], with Newton's residual) when Newton's
+    /// method did not converge and the run starts from its last iterate.
+    pub fn equilibrium(&self) -> Result<(), SimError> {
+        match self.start {
+            None => Ok(()),
+            Some(nc) => Err(nc.into()),
+        }
     }
 
     /// Builds the model and a run from parameters.
@@ -784,7 +868,7 @@ pub fn balanced_load_torque(p: &Params, t_in: f64, omega_p: f64) -> Result<f64, 
     let mut sum = 0.0;
     for i in 0..N {
         let theta_p = (i as f64 + 0.5) / N as f64 * m.geo.p_b / m.geo.pinion.r_b;
-        let y = static_equilibrium(&m, &r, 0.0, theta_p, omega_p, &ramp);
+        let y = static_equilibrium(&m, &r, 0.0, theta_p, omega_p, &ramp).y;
         let mut noise = NoiseCache::default();
         let dy = m.rhs(&r, 0.0, &y, &ramp.u, &mut noise).0;
         sum += dy[WG] * q.gear.inertia;

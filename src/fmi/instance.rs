@@ -259,6 +259,11 @@ impl Instance {
         if !out.is_finite() {
             return Err(FmiError::InitialNotFinite(format!("{out:?}")));
         }
+        if let Err(e) = sim.equilibrium() {
+            // The run goes on from Newton's last iterate, as the host may want
+            // (a start out of equilibrium is a transient, not a wrong result).
+            self.log.log(Cat::Warning, Status::Warning, &format!("{e}; the run starts from Newton's last iterate"));
+        }
         self.run = Run::Ready { sim, out };
         Ok(())
     }

@@ -81,6 +81,7 @@ pub fn study_inputs(p: &Params, t_in: f64) -> Result<Inputs, ParamError> {
 /// of omega_p sampled every `dt` [s].
 pub fn mean_spin_up(model: &Arc<Model>, seed: u32, u: Inputs, t_discard: f64, window: f64, dt: f64) -> Result<f64, SimError> {
     let mut sim = Simulation::new(Arc::clone(model), seed, 0.0, u);
+    sim.equilibrium()?;
     sim.advance_to(t_discard)?;
     let n = (window / dt).round() as usize;
     let (mut st, mut sw, mut stt, mut stw) = (0.0, 0.0, 0.0, 0.0);
@@ -172,6 +173,7 @@ pub fn run_realisation(model: &Arc<Model>, seed: u32, spec: &RunSpec) -> Result<
     let p = &model.params;
     let z_p = p.pinion.z as f64;
     let mut sim = Simulation::new(Arc::clone(model), seed, 0.0, run_inputs(p, spec));
+    sim.equilibrium()?;
     let t0 = spec.t_discard;
     sim.advance_to(t0)?;
     let n = spec.n_samples();

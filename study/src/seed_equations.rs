@@ -250,6 +250,7 @@ pub fn sigma_by_record_length(
     let mut out = vec![0.0; windows.len()];
     for seed in seeds.clone() {
         let mut sim = Simulation::new(model.clone(), seed, 0.0, u);
+        sim.equilibrium()?;
         sim.advance_to(t_discard)?;
         let mut ay = Vec::with_capacity(n);
         for i in 1..=n {

@@ -108,6 +108,7 @@ fn dte_record(p: &Params, h: f64, spec: &StepSpec) -> Result<Record, StudyError>
     q.set(Key::SolverH, h)?;
     let inputs = study_inputs(&q, spec.t_in)?;
     let mut sim = Simulation::new(Arc::new(Model::new(&q)?), spec.seed, 0.0, inputs);
+    sim.equilibrium()?;
     let dte0 = sim.outputs().mesh.dte;
     let n_skip = (spec.t_discard / spec.dt_sample).round() as usize;
     let n = (spec.t_window / spec.dt_sample).round() as usize;

@@ -72,6 +72,7 @@ impl SweepTask {
     /// shared with other tasks); `on_speed` is called after each speed.
     pub fn run_on(&self, model: &Arc<Model>, on_speed: &(dyn Fn() + Sync)) -> Result<TaskResult, SweepError> {
         let mut sim = Simulation::new(Arc::clone(model), self.params.seed, 0.0, self.inputs(0, model.params.omega0));
+        sim.equilibrium().map_err(|e| self.fail(0, model.params.h, e))?;
         let mut points = Vec::with_capacity(self.speeds.len());
         for j in 0..self.speeds.len() {
             if j > 0 {
