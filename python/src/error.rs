@@ -11,7 +11,7 @@ use gearpair_study::paramfile::InputError;
 use gearpair_study::simulate::ScheduleError;
 use gearpair_study::sweep::{SweepError, UnknownChoice};
 use gearpair_study::{SettingsError, StudyError};
-use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyMemoryError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::PyErr;
 
 #[derive(Debug, thiserror::Error)]
@@ -32,16 +32,27 @@ pub enum Error {
     Case(#[from] UnknownCase),
     #[error(transparent)]
     Choice(#[from] UnknownChoice),
-    #[error("outputs: unknown output '{0}' (gearpair.outputs() lists them)")]
-    UnknownOutput(String),
-    #[error("inputs: unknown input '{name}'; the inputs are {list}")]
-    UnknownInput { name: String, list: String },
-    #[error("{what}: {wanted}")]
-    Type { what: String, wanted: &'static str },
+    #[error("outputs: unknown output '{name}'{hint} (gearpair.outputs() lists them)")]
+    UnknownOutput { name: String, hint: String },
+    #[error("inputs: unknown input '{name}'{hint} (the inputs are {list})")]
+    UnknownInput { name: String, hint: String, list: String },
+    #[error("{origin}: unknown parameter '{name}'{hint} (gearpair.parameters() lists them)")]
+    UnknownParam { origin: String, name: String, hint: String },
+    /// A value of the wrong type: what it is (the keyword), what it takes, what was given.
+    #[error("{what} takes {wanted}{detail}")]
+    Type { what: String, wanted: &'static str, detail: String },
+    /// A whole number out of its range.
+    #[error("{what} takes {wanted}{detail}")]
+    Range { what: String, wanted: &'static str, detail: String },
+    /// An exception raised by a Python callable the run called (progress).
+    #[error("{0}")]
+    Python(pyo3::PyErr),
     #[error("params['seed']: the study runs seeds seed, seed + 1, ...: give the first as study(seed=...)")]
     StudySeed,
     #[error("simulation stopped: {0}")]
     Stopped(SimError),
+    #[error("cancelled")]
+    Cancelled,
     #[error("{rows} rows of {columns} outputs do not fit in memory: shorten the run or take a longer interval")]
     Memory { rows: usize, columns: usize },
 }
@@ -51,7 +62,11 @@ impl From<Error> for PyErr {
         let msg = e.to_string();
         match e {
             Error::Type { .. } => PyTypeError::new_err(msg),
+            Error::Python(e) => e,
             Error::Memory { .. } => PyMemoryError::new_err(msg),
+            Error::Cancelled => PyKeyboardInterrupt::new_err(msg),
+            Error::Study(s) if s.is_cancelled() => PyKeyboardInterrupt::new_err(msg),
+            Error::Sweep(gearpair_study::sweep::SweepError::Cancelled) => PyKeyboardInterrupt::new_err(msg),
             Error::Stopped(_) => PyRuntimeError::new_err(msg),
             Error::Study(s) if !s.is_user_error() => PyRuntimeError::new_err(msg),
             Error::Sweep(s) if !s.is_user_error() => PyRuntimeError::new_err(msg),

@@ -6,6 +6,7 @@
 
 use crate::convert::{param_set, params_dict};
 use crate::error::Error;
+use crate::interrupt::interruptible;
 use crate::runner::{Raised, SubmitSweep};
 use gearpair::core::ParamSet;
 use gearpair_study::iso::{Deviations, IsoResonance};
@@ -14,12 +15,14 @@ use gearpair_study::report::NoFigures;
 use gearpair_study::sweep::analysis::{column, SweepAnalysis, Values};
 use gearpair_study::sweep::linear::Modes;
 use gearpair_study::sweep::point::METRICS;
-use gearpair_study::sweep::{run_sweep, run_sweep_on, sweep_base_params, LocalSweep, SweepError, SweepResult, SweepSettings, SweepSpec};
+use gearpair_study::sweep::{run_sweep_on, sweep_base_params, LocalSweep, SweepResult, SweepSettings, SweepSpec};
 use gearpair_study::Naming;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
 use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+use std::sync::Arc;
 
 /// How the sweep reports its progress.
 enum Progress {
@@ -34,7 +37,11 @@ fn progress_of(progress: Option<&Bound<'_, PyAny>>) -> Result<Progress, Error> {
         None => Ok(Progress::Bar(true)),
         Some(p) if p.is_instance_of::<PyBool>() => Ok(Progress::Bar(p.is_truthy().unwrap_or(false))),
         Some(p) if p.is_callable() => Ok(Progress::Call(p.clone().unbind())),
-        Some(_) => Err(Error::Type { what: "progress".into(), wanted: "True, False or a callable" }),
+        Some(p) => Err(Error::Type {
+            what: "progress".into(),
+            wanted: "True, False or a callable progress(label, done, total)",
+            detail: format!(", not {}", crate::settings::given(p)),
+        }),
     }
 }
 
@@ -43,26 +50,31 @@ fn progress_of(progress: Option<&Bound<'_, PyAny>>) -> Result<Progress, Error> {
 /// raised there is raised again as it was.
 fn run(py: Python<'_>, p: &ParamSet, mut spec: SweepSpec, progress: Progress, submit: Option<Py<PyAny>>) -> PyResult<SweepResult> {
     let raised = Raised::default();
-    let res = match (submit, progress) {
+    let res = interruptible(py, |stop| match (submit, progress) {
         (Some(submit), _) => {
             spec.progress = false;
-            let r = SubmitSweep { submit, raised: &raised };
-            py.detach(|| run_sweep_on(&p.params, &spec, &r))
+            let r = SubmitSweep { submit, raised: &raised, cancel: Arc::clone(stop) };
+            run_sweep_on(&p.params, &spec, &r)
         }
         (None, Progress::Bar(shown)) => {
             spec.progress = shown;
-            py.detach(|| run_sweep(&p.params, &spec))
+            run_sweep_on(&p.params, &spec, &LocalSweep { progress: shown, cancel: Some(&**stop), ..LocalSweep::default() })
         }
         (None, Progress::Call(f)) => {
             spec.progress = false;
-            let after = |done: usize, total: usize| -> Result<(), SweepError> {
-                Python::attach(|py| f.call1(py, ("sweep", done, total)).map(drop))
-                    .map_err(|e| SweepError::Worker { message: raised.keep(e), user: false })
+            // After each speed of any run (speeds x directions x
+            // realisations in all); an exception stops the sweep as Ctrl-C
+            // does, and is raised.
+            let after = |done: usize, total: usize| {
+                if let Err(e) = Python::attach(|py| f.call1(py, ("sweep", done, total)).map(drop)) {
+                    raised.keep(e);
+                    stop.store(true, Ordering::Relaxed);
+                }
             };
-            let local = LocalSweep { progress: false, after_task: Some(&after) };
-            py.detach(|| run_sweep_on(&p.params, &spec, &local))
+            let local = LocalSweep { progress: false, after_speed: Some(&after), cancel: Some(&**stop), ..LocalSweep::default() };
+            run_sweep_on(&p.params, &spec, &local)
         }
-    };
+    })?;
     res.map_err(|e| raised.take().unwrap_or_else(|| Error::Sweep(e).into()))
 }
 
@@ -77,22 +89,22 @@ fn run(py: Python<'_>, p: &ParamSet, mut spec: SweepSpec, progress: Progress, su
 /// the sweep's base parameters (drive.mode = 2) as `--set` does.
 /// `linear_only`: ISO 6336-1's resonance speed and the linear modes alone.
 ///
-/// progress: True shows a progress bar; a callable is
-/// called as progress("sweep", done, total) after each task (a directed
-/// leg of a realisation, or an independent speed of one). submit: a
-/// callable submit(label, [task bytes]) -> [outcome bytes] that runs the
+/// progress: True shows a progress bar; a callable is called as
+/// progress("sweep", done, total) after each speed run (total: speeds x
+/// directions x realisations; with `submit`, the submitter reports tasks). submit: a
+/// callable submit(label, [task bytes], cancelled) -> [outcome bytes] that runs the
 /// tasks elsewhere (gearpair.sweep(client=...) passes Dask's); each task
 /// is run by run_task. out: a folder for the command line's sweep.csv and
 /// sweep.md (the figures are drawn by the command line only).
 ///
-/// Returns a dict (see the README); the numbers of "curves" are bitwise
+/// Returns a dict (gearpair.SweepResult wraps it); the numbers of "curves" are bitwise
 /// those of the command line's sweep.csv.
 #[pyfunction]
 #[pyo3(signature = (*, params=None, linear_only=false, progress=None, submit=None, out=None, command=None, **settings))]
 #[allow(clippy::too_many_arguments)] // the front end's own arguments, then the table's settings
 pub fn sweep<'py>(
     py: Python<'py>,
-    params: Option<&Bound<'py, PyDict>>,
+    params: Option<&Bound<'py, PyAny>>,
     linear_only: bool,
     progress: Option<Bound<'py, PyAny>>,
     submit: Option<Py<PyAny>>,

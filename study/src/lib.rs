@@ -17,18 +17,19 @@
 //! One [`gearpair::core::Model`] is built per case and shared by its
 //! realisations, which differ only in their seed.
 
+pub mod cancel;
 pub mod cases;
 pub mod config;
 pub mod error;
 pub mod frame;
 pub mod info;
 pub mod iso;
+pub mod paper_equations;
 pub mod paramfile;
 pub mod progress;
 pub mod registry;
 pub mod report;
 pub mod run;
-pub mod seed_equations;
 pub mod settings;
 pub mod signal;
 pub mod simulate;

@@ -49,8 +49,8 @@ impl Kind {
             Kind::OptionalReal => "float | None",
             Kind::OptionalSeed => "int | None",
             Kind::Switch => "bool",
-            Kind::Cases => "list[str]",
-            Kind::Reals => "list[float]",
+            Kind::Cases => "str | list[str]",
+            Kind::Reals => "float | list[float]",
             Kind::Spacing | Kind::Direction => "str",
         }
     }
