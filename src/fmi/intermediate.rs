@@ -34,81 +34,12 @@
 //! makes there that fails ends the step with fmi3Error and the state before it.
 
 use super::boundary::Reentrant;
+use super::callback::{Callback, Ium};
 use super::error::FmiError;
 use super::machine::ModelState;
 use super::types::*;
 use crate::core::integrator::{GridEnd, GRID_TOL};
-use crate::core::registry::{of, Causality};
 use crate::core::Inputs;
-
-/// The host's intermediate-update callback, with its environment.
-#[derive(Clone, Copy)]
-pub struct Callback {
-    f: fmi3IntermediateUpdateFn,
-    env: fmi3InstanceEnvironment,
-}
-
-/// What fmi3InstantiateCoSimulation was given for intermediate update.
-pub struct Cs3 {
-    callback: Option<Callback>,
-    /// earlyReturnAllowed: the host may request early returns.
-    pub early_return_allowed: bool,
-    /// requiredIntermediateVariables, sorted.
-    required: Vec<u32>,
-}
-
-/// What one call of the callback offers the host (Intermediate Update Mode).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ium {
-    /// intermediateUpdateTime [s].
-    pub time: f64,
-    pub set_requested: bool,
-    pub get_allowed: bool,
-    /// The inputs at `time`: the continuation of the current ones, then what
-    /// the host set.
-    pub target: Inputs,
-}
-
-impl Cs3 {
-    /// No callback (FMI 2.0 instances, and FMI 3.0 hosts that give none).
-    pub fn none() -> Cs3 {
-        Cs3 { callback: None, early_return_allowed: false, required: Vec::new() }
-    }
-
-    /// fmi3InstantiateCoSimulation's arguments, checked: every required
-    /// intermediate variable is an input or an output (intermediateUpdate = true).
-    pub fn new(
-        callback: fmi3IntermediateUpdateCallback,
-        env: fmi3InstanceEnvironment,
-        early_return_allowed: bool,
-        required: &[u32],
-    ) -> Result<Cs3, FmiError> {
-        for (index, &vr) in required.iter().enumerate() {
-            let ok = of(Causality::Input).chain(of(Causality::Output)).any(|v| v.vr == vr);
-            if !ok {
-                let why = match crate::fmi::table::var(vr) {
-                    Some(v) => format!("'{}' is a parameter; only inputs and outputs have intermediateUpdate = true", v.name),
-                    None => "no variable has this value reference (inputs and outputs have intermediateUpdate = true)".to_string(),
-                };
-                return Err(FmiError::RequiredIntermediate { index, vr, why });
-            }
-        }
-        let mut required = required.to_vec();
-        required.sort_unstable();
-        required.dedup();
-        Ok(Cs3 { callback: callback.map(|f| Callback { f, env }), early_return_allowed, required })
-    }
-
-    /// Whether the host listed `vr` in requiredIntermediateVariables.
-    pub fn requires(&self, vr: u32) -> bool {
-        self.required.binary_search(&vr).is_ok()
-    }
-
-    /// Whether the host asked for intermediate inputs (listed an input).
-    fn samples_inputs(&self) -> bool {
-        of(Causality::Input).any(|v| self.requires(v.vr))
-    }
-}
 
 /// How a step with the callback goes: the callback and what it may do.
 #[derive(Clone, Copy)]
@@ -131,10 +62,10 @@ pub fn do_step(r: &mut Reentrant, t_c: f64, size: f64) -> Result<bool, FmiError>
     };
     let (planned, cp, plan) = r.with(|i| {
         let end = i.plan_step(t_c, size)?;
-        let sim = i.run();
+        let sim = i.sim_mut()?;
         let (t0, h) = (sim.start_time(), sim.model().params.h);
         let plan = Plan { cb, early_return_allowed: i.cs3.early_return_allowed, sample_inputs: i.cs3.samples_inputs(), t0, h };
-        Ok::<_, FmiError>((end, i.checkpoint(), plan))
+        Ok::<_, FmiError>((end, i.checkpoint()?, plan))
     })?;
     let Some(planned) = planned else { return Ok(false) };
     let res = steps(r, &plan, planned);
@@ -150,7 +81,7 @@ pub fn do_step(r: &mut Reentrant, t_c: f64, size: f64) -> Result<bool, FmiError>
 /// The grid points of the step with a callback at each; returns where it ended.
 fn steps(r: &mut Reentrant, p: &Plan, planned: GridEnd) -> Result<GridEnd, FmiError> {
     let mut end = planned;
-    let mut k = r.with(|i| i.run().grid_index()) + 1;
+    let mut k = r.with(|i| i.ready().map(|(sim, _)| sim.grid_index()))? + 1;
     while k <= end.k {
         let t_k = k as f64 * p.h;
         if p.sample_inputs {
@@ -190,19 +121,18 @@ fn step_finished(r: &mut Reentrant, p: &Plan, t: f64, can: bool) -> Result<Optio
 /// since the start `t_to` [s]: the host sets the inputs at `t_to`, and the
 /// step takes them linear between their values at the grid point and there.
 fn sample_inputs(r: &mut Reentrant, p: &Plan, k_from: u64, t_to: f64) -> Result<(), FmiError> {
-    let target = r.with(|i| i.run().inputs().at(t_to));
+    let target = r.with(|i| i.ready().map(|(sim, _)| sim.inputs().at(t_to)))?;
     let ium = Ium { time: p.t0 + t_to, set_requested: true, get_allowed: false, target };
     let (got, _) = call(r, p.cb, ium, false, false)?;
     let t_from = k_from as f64 * p.h;
     r.with(|i| {
-        let sim = i.run();
+        let sim = i.sim_mut()?;
         let u = sim.inputs().at(t_from);
         let dt = t_to - t_from;
         let v = got.target;
         let du = Inputs { t_in: (v.t_in - u.t_in) / dt, t_load: (v.t_load - u.t_load) / dt, omega_in: (v.omega_in - u.omega_in) / dt };
-        sim.set_input_ramp_at(t_from, u, du)
-    })?;
-    Ok(())
+        sim.set_input_ramp_at(t_from, u, du).map_err(FmiError::from)
+    })
 }
 
 /// One call of the host's callback in Intermediate Update Mode: returns

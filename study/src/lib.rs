@@ -21,6 +21,7 @@ pub mod cancel;
 pub mod cases;
 pub mod config;
 pub mod error;
+pub mod frame;
 pub mod info;
 pub mod iso;
 pub mod paper_equations;
@@ -35,6 +36,7 @@ pub mod simulate;
 pub mod step;
 pub mod study;
 pub mod sweep;
+pub mod tables;
 pub mod wire;
 
 pub use cases::Case;

@@ -88,6 +88,7 @@ pub fn mean_spin_up(
     cancel: &dyn Cancel,
 ) -> Result<f64, StudyError> {
     let mut sim = Simulation::new(Arc::clone(model), seed, 0.0, u);
+    sim.equilibrium()?;
     cancel::advance(&mut sim, t_discard, cancel)?;
     let n = (window / dt).round() as usize;
     let (mut st, mut sw, mut stt, mut stw) = (0.0, 0.0, 0.0, 0.0);
@@ -186,6 +187,7 @@ pub fn run_realisation_until(model: &Arc<Model>, seed: u32, spec: &RunSpec, canc
     let p = &model.params;
     let z_p = p.pinion.z as f64;
     let mut sim = Simulation::new(Arc::clone(model), seed, 0.0, run_inputs(p, spec));
+    sim.equilibrium()?;
     let t0 = spec.t_discard;
     cancel::advance(&mut sim, t0, cancel)?;
     let n = spec.n_samples();

@@ -3,7 +3,7 @@
 //! python/gearpair/__init__.pyi and the signatures of `gearpair.study` and
 //! `gearpair.sweep` (python/gearpair/_api.py). `GEARPAIR_WRITE_DOCS=1` rewrites them.
 
-use gearpair_study::registry::{markdown, pyi, python_api};
+use gearpair_study::tables::{markdown, pyi, python_api};
 use std::path::Path;
 
 fn check(relative: &str, want: &str) {
