@@ -32,7 +32,7 @@ use super::geometry::{Geometry, MAX_PAIRS};
 pub use super::inputs::{InputRamp, Inputs};
 use super::math::{self, floor_split};
 use super::params::{DriveMode, FrictionDirection, Params};
-use super::profile::Profile;
+use super::profile::{static_te, Profile, StaticTe, StaticTeError};
 use super::stiffness::{mean_mesh_stiffness, PairTable};
 
 /// Number of first-order states: 12 of the two wheels and the input-shaft
@@ -488,5 +488,13 @@ impl Model {
     /// amplitude, ln(1000) / (slowest decay rate) [s].
     pub fn settling_time(&self) -> f64 {
         math::ln(1000.0) / self.slowest_decay().0
+    }
+}
+
+impl Model {
+    /// Loaded static transmission error of this model's pair at drive torque
+    /// `t_in` [N m], at `n` positions over one mesh cycle (see [`super::profile::static_te`]).
+    pub fn static_te(&self, t_in: f64, n: usize) -> Result<StaticTe, StaticTeError> {
+        static_te(&self.geo, &self.k_pair, &self.profile, t_in, n)
     }
 }

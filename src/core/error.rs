@@ -75,7 +75,24 @@ pub enum ParamError {
     #[error("{wheel} root radius is not positive")]
     RootRadius { wheel: &'static str },
     #[error(transparent)]
-    Profile(#[from] super::profile::ProfileError),
+    Profile(#[from] ProfileError),
+}
+
+/// A profile modification that does not fit the pair (core::profile).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ProfileError {
+    #[error(
+        "{wheel}.L_Ca: {:.6} mm reaches beyond the path of contact; allowed 0 to g_alpha = {:.6} mm (the relief starts inside the path)",
+        .l_a * 1e3,
+        .g_alpha * 1e3
+    )]
+    LengthBeyondPath { wheel: &'static str, l_a: f64, g_alpha: f64 },
+    #[error(
+        "{wheel}.L_Ca is 0 with {wheel}.C_a = {:.6} um: a relief needs a length along the path of contact, in (0, {:.6}] mm",
+        .c_a * 1e6,
+        .g_alpha * 1e3
+    )]
+    ZeroLength { wheel: &'static str, c_a: f64, g_alpha: f64 },
 }
 
 fn unit_suffix(unit: &str) -> String {

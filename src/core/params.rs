@@ -9,7 +9,6 @@
 //! b = 69 mm, 10.6/7.43 kg, 147670/61426 kg mm^2, 2000 rpm, 2340.7 N m) plus
 //! the values the paper leaves out, each chosen and justified in docs/model.md.
 
-use super::profile::TipRelief;
 use std::f64::consts::PI;
 
 /// The paper's input torque T_p (Table 1) [N m].
@@ -284,4 +283,37 @@ impl Default for ParamSet {
     fn default() -> Self {
         ParamSet::DEFAULT
     }
+}
+
+/// Shape of a tip relief along the path of contact.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReliefShape {
+    /// C = C_a x (ISO 21771: linear tip relief).
+    Linear = 1,
+    /// C = C_a x^2 (ISO 21771: progressive tip relief, here parabolic).
+    Parabolic = 2,
+}
+
+impl ReliefShape {
+    /// The shape numbered `v` as `pinion.Ca_shape` numbers them.
+    pub fn from_number(v: f64) -> Option<Self> {
+        [Self::Linear, Self::Parabolic].into_iter().find(|d| *d as i32 as f64 == v)
+    }
+}
+
+/// Tip relief of one wheel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TipRelief {
+    /// Amount of relief at the tip C_a, along the line of action [m] (0: off).
+    pub c_a: f64,
+    /// Length of relief L_Ca along the path of contact, from the end of the
+    /// path at this wheel's tip [m].
+    pub l_a: f64,
+    /// Shape of the relief.
+    pub shape: ReliefShape,
+}
+
+impl TipRelief {
+    /// No relief.
+    pub const NONE: TipRelief = TipRelief { c_a: 0.0, l_a: 0.0, shape: ReliefShape::Linear };
 }

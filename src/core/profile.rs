@@ -33,55 +33,8 @@ use super::params::Params;
 use super::stiffness::PairTable;
 use thiserror::Error;
 
-/// Shape of a tip relief along the path of contact.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ReliefShape {
-    /// C = C_a x (ISO 21771: linear tip relief).
-    Linear = 1,
-    /// C = C_a x^2 (ISO 21771: progressive tip relief, here parabolic).
-    Parabolic = 2,
-}
-
-impl ReliefShape {
-    /// The shape numbered `v` as `pinion.Ca_shape` numbers them.
-    pub fn from_number(v: f64) -> Option<Self> {
-        [Self::Linear, Self::Parabolic].into_iter().find(|d| *d as i32 as f64 == v)
-    }
-}
-
-/// Tip relief of one wheel.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TipRelief {
-    /// Amount of relief at the tip C_a, along the line of action [m] (0: off).
-    pub c_a: f64,
-    /// Length of relief L_Ca along the path of contact, from the end of the
-    /// path at this wheel's tip [m].
-    pub l_a: f64,
-    /// Shape of the relief.
-    pub shape: ReliefShape,
-}
-
-impl TipRelief {
-    /// No relief.
-    pub const NONE: TipRelief = TipRelief { c_a: 0.0, l_a: 0.0, shape: ReliefShape::Linear };
-}
-
-/// A profile modification that does not fit the pair.
-#[derive(Clone, Debug, PartialEq, Error)]
-pub enum ProfileError {
-    #[error(
-        "{wheel}.L_Ca: {:.6} mm reaches beyond the path of contact; allowed 0 to g_alpha = {:.6} mm (the relief starts inside the path)",
-        .l_a * 1e3,
-        .g_alpha * 1e3
-    )]
-    LengthBeyondPath { wheel: &'static str, l_a: f64, g_alpha: f64 },
-    #[error(
-        "{wheel}.L_Ca is 0 with {wheel}.C_a = {:.6} um: a relief needs a length along the path of contact, in (0, {:.6}] mm",
-        .c_a * 1e6,
-        .g_alpha * 1e3
-    )]
-    ZeroLength { wheel: &'static str, c_a: f64, g_alpha: f64 },
-}
+pub use super::error::ProfileError;
+pub use super::params::{ReliefShape, TipRelief};
 
 /// One wheel's relief on the line of action, ready for the right-hand side.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -277,12 +230,4 @@ pub fn static_te(g: &Geometry, k_pair: &PairTable, profile: &Profile, t_in: f64,
         })
         .collect();
     Ok(StaticTe { t_in, w, points })
-}
-
-impl super::Model {
-    /// Loaded static transmission error of this model's pair at drive torque
-    /// `t_in` [N m], at `n` positions over one mesh cycle (see [`static_te`]).
-    pub fn static_te(&self, t_in: f64, n: usize) -> Result<StaticTe, StaticTeError> {
-        static_te(&self.geo, &self.k_pair, &self.profile, t_in, n)
-    }
 }
