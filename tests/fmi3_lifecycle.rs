@@ -221,7 +221,11 @@ fn instantiation_checks_token_type_event_mode_and_intermediate_variables() {
         );
     }
     // GearPair needs no resources: NULL, empty or relative paths are warnings.
-    for (res, why) in [(None, "is NULL"), (Some(""), "is empty"), (Some("relative/dir/"), "is not an absolute path")] {
+    for (res, why) in [
+        (None, "fmi3InstantiateCoSimulation: resourcePath is NULL (GearPair needs no resources"),
+        (Some(""), "resourcePath '' is empty"),
+        (Some("relative/dir/"), "resourcePath 'relative/dir/' is not an absolute path"),
+    ] {
         let o = Options3 { resources: res.map(|r| CString::new(r).unwrap()), ..Options3::new("res") };
         let f = Fmu3::try_new(o).unwrap();
         let log = f.host.log.take();

@@ -46,8 +46,8 @@ pub enum FmiError {
     EventModeUsed,
     #[error("requiredIntermediateVariables[{index}] = {vr}: {why}")]
     RequiredIntermediate { index: usize, vr: u32, why: String },
-    #[error("resourcePath '{path}' {why} (GearPair needs no resources)")]
-    ResourcePath { path: String, why: &'static str },
+    #[error("resourcePath{} {why} (GearPair needs no resources; a host may pass NULL)", quoted(.path))]
+    ResourcePath { path: Option<String>, why: &'static str },
     #[error("fmuResourceLocation: {0}")]
     ResourceLocation(#[from] UriError),
     #[error(transparent)]
@@ -183,4 +183,9 @@ pub enum IntermediateWhy {
     SetNotRequested,
     #[error("cannot be set in Intermediate Update Mode: only inputs can")]
     NotAnInput,
+}
+
+/// ` 'text'` for a string given, nothing for a NULL one (its message says "is NULL").
+fn quoted(s: &Option<String>) -> String {
+    s.as_ref().map(|s| format!(" '{s}'")).unwrap_or_default()
 }

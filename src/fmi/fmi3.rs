@@ -43,16 +43,18 @@ struct Request<'a> {
     cs3: Result<Cs3, FmiError>,
 }
 
-/// resourcePath (an absolute native path with a trailing separator, FMI
-/// 3.0, 2.2.?): GearPair needs no resources, so a missing or bad one is a
-/// warning and the instance is made.
+/// resourcePath (an absolute native path with a trailing separator, in FMI
+/// 3.0's description of fmi3InstantiateCoSimulation): GearPair needs no
+/// resources, so a missing or bad one is a warning and the instance is made.
 fn resource_dir(log: &Logger, resources: Option<&str>) -> Option<PathBuf> {
     const F: &str = "fmi3InstantiateCoSimulation";
     let warn = |e: FmiError| log.log(Cat::Warning, Status::Warning, &format!("{F}: {e}"));
     match resources {
-        None => warn(FmiError::ResourcePath { path: String::new(), why: "is NULL" }),
-        Some("") => warn(FmiError::ResourcePath { path: String::new(), why: "is empty" }),
-        Some(s) if !s.starts_with('/') => warn(FmiError::ResourcePath { path: s.to_string(), why: "is not an absolute path" }),
+        None => warn(FmiError::ResourcePath { path: None, why: "is NULL" }),
+        Some("") => warn(FmiError::ResourcePath { path: Some(String::new()), why: "is empty" }),
+        Some(s) if !std::path::Path::new(s).is_absolute() => {
+            warn(FmiError::ResourcePath { path: Some(s.to_string()), why: "is not an absolute path" })
+        }
         Some(s) => return Some(PathBuf::from(s)),
     }
     None
@@ -90,7 +92,7 @@ fn instantiate(req: Request, log: Logger) -> Result<Box<Instance>, (Logger, FmiE
 /// # Safety
 /// Every string is NULL or NUL-terminated; `requiredIntermediateVariables`
 /// is NULL or holds `nRequiredIntermediateVariables` value references; the
-/// callbacks and the environment stay valid until fmi3FreeInstance (FMI 3.0, 2.3.1).
+/// callbacks and the environment stay valid until fmi3FreeInstance (FMI 3.0, fmi3InstantiateCoSimulation).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     instanceName: fmi3String,

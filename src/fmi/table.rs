@@ -315,7 +315,7 @@ pub(crate) fn variability_name(v: registry::Variability) -> &'static str {
     }
 }
 
-/// The variable list as a markdown table (for the README and the FMU's
+/// The variable list as a markdown table (for docs/variables.md and the FMU's
 /// documentation): name, value reference, type, causality, variability,
 /// start, unit, description.
 pub fn markdown_table() -> String {
