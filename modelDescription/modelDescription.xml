@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GearPair" guid="{57a5f090-7078-2381-607f-e3219670f216}" description="Stochastic 6-DOF bending-torsional spur gear pair: potential-energy mesh stiffness, random transmission error, random friction and contact position, backlash" version="0.2.0" generationTool="gearpair 0.2.0 (src/fmi/model_description.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GearPair" guid="{ab8753da-6681-20f5-de21-4ccec7d2fb19}" description="Stochastic 6-DOF bending-torsional spur gear pair: potential-energy mesh stiffness, random transmission error, random friction and contact position, backlash" version="0.2.0" generationTool="gearpair 0.2.0 (src/fmi/model_description.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GearPair" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -398,7 +398,7 @@
       <Real unit="N/m" min="1000.0" max="10000000000000.0" start="200000000.0"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="friction.direction" valueReference="146" description="Friction force direction: 1 perpendicular to the line of action (the flanks&apos; tangent), 2 along the line of action, 3 as the seed&apos;s eq. (1) prints it, (sin, -cos) of the pressure angle (2 and 3 are ablations)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="friction.direction" valueReference="146" description="Friction force direction: 1 perpendicular to the line of action (the flanks&apos; tangent), 2 along the line of action, 3 as the paper&apos;s eq. (1) prints it, (sin, -cos) of the pressure angle (2 and 3 are ablations)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
     <!-- index 85 -->

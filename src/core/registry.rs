@@ -326,7 +326,7 @@ registry! {
     GearKx: field!(144, "gear.k_x", Real, "N/m", "", 1e3, 1e13, "Support stiffness of the gear along x (line of centres)", params.gear.k_x),
     GearKy: field!(145, "gear.k_y", Real, "N/m", "", 1e3, 1e13, "Support stiffness of the gear along y", params.gear.k_y),
     FrictionDirection: param(146, "friction.direction", Kind::Integer, "", "", Some((1.0, 3.0)),
-        "Friction force direction: 1 perpendicular to the line of action (the flanks' tangent), 2 along the line of action, 3 as the seed's eq. (1) prints it, (sin, -cos) of the pressure angle (2 and 3 are ablations)",
+        "Friction force direction: 1 perpendicular to the line of action (the flanks' tangent), 2 along the line of action, 3 as the paper's eq. (1) prints it, (sin, -cos) of the pressure angle (2 and 3 are ablations)",
         |s| s.params.friction_direction as i32 as f64,
         |s, v| s.params.friction_direction = FrictionDirection::from_number(v).unwrap_or(FrictionDirection::Tangent)),
     PinionTipRelief: field!(147, "pinion.C_a", Real, "m", "um", 0.0, 1e-3,

@@ -314,9 +314,7 @@ impl<'a> Analysis<'a> {
         }
         s += &self.headline_consistency();
         s += &self.headline_variants();
-        // The flag's former name, which still works: the golden study's
-        // headline (tests/golden/study_short.json) holds this text.
-        s += " The printed equations themselves are not a runnable formulation (docs/model.md, section 10; `gearpair info --seed-equations`).";
+        s += " The printed equations themselves are not a runnable formulation (docs/model.md, section 10; `gearpair info --paper-equations`).";
         s
     }
 
