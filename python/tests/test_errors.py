@@ -1,4 +1,4 @@
-"""The mistakes a new user made (issue 18), each a TypeError or ValueError
+"""The mistakes a new user made, each a TypeError or ValueError
 that names the argument and what it takes, in Python's words: no
 OverflowError, no Rust wording, "did you mean" for a near name, and a
 pointer to gearpair.parameters() or help(), never to a command line."""
