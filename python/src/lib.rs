@@ -265,7 +265,8 @@ fn simulate<'py>(
 #[pyfunction]
 #[pyo3(signature = (t_in=T_IN_RATED, points=256, params=None))]
 fn static_te<'py>(py: Python<'py>, t_in: f64, points: i64, params: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyDict>> {
-    let points = usize::try_from(points).ok().filter(|&n| n > 0).ok_or_else(|| Error::Range {
+    // 0 goes on to the core, whose message says at least 1 is needed.
+    let points = usize::try_from(points).map_err(|_| Error::Range {
         what: "points".to_string(),
         wanted: "a whole number of positions per mesh cycle",
         detail: format!(" (> 0), not {points}"),

@@ -49,6 +49,7 @@ def test_unmodified_pair_loads_every_pair_in_the_contact_zone():
         ({"params": {"gear.C_a": 1e-6, "gear.L_Ca": 0.05}}, "gear.L_Ca: 50.000000 mm reaches beyond"),
         ({"t_in": -1.0}, "needs a finite torque >= 0"),
         ({"points": 0}, "at least 1 is needed"),
+        ({"points": -1}, "points takes a whole number of positions per mesh cycle (> 0), not -1"),
     ],
 )
 def test_bad_input_is_a_value_error(kwargs, needle):
