@@ -78,22 +78,19 @@ def _finish(shown: object) -> None:
         shown.close()
 
 
+def _how(client: Any, shown: Any) -> dict[str, Any]:
+    """The native call's progress and submit keywords: local with the bar, or on a Dask client."""
+    if client is None:
+        return {"progress": _native_progress(shown)}
+    from ._dask import Submitter
+
+    return {"progress": False, "submit": Submitter(client, shown)}
+
+
 def study(client: Any, progress: Progress, params: Any, out: Any, command: Any, settings: dict[str, Any]) -> StudyResult:
     shown = progress_of(progress, "realisations")
     try:
-        if client is None:
-            raw = _native.study(progress=_native_progress(shown), params=params, out=out, command=command, **settings)
-        else:
-            from ._dask import Submitter
-
-            raw = _native.study(
-                progress=False,
-                submit=Submitter(client, shown),
-                params=params,
-                out=out,
-                command=command,
-                **settings,
-            )
+        raw = _native.study(**_how(client, shown), params=params, out=out, command=command, **settings)
     finally:
         _finish(shown)
     return StudyResult(raw)
@@ -104,22 +101,7 @@ def sweep(
 ) -> SweepResult:
     shown = progress_of(progress, "speed runs" if client is None else "tasks")
     try:
-        if client is None:
-            raw = _native.sweep(
-                progress=_native_progress(shown), params=params, linear_only=linear_only, out=out, command=command, **settings
-            )
-        else:
-            from ._dask import Submitter
-
-            raw = _native.sweep(
-                progress=False,
-                submit=Submitter(client, shown),
-                params=params,
-                linear_only=linear_only,
-                out=out,
-                command=command,
-                **settings,
-            )
+        raw = _native.sweep(**_how(client, shown), params=params, linear_only=linear_only, out=out, command=command, **settings)
     finally:
         _finish(shown)
     return SweepResult(raw)
