@@ -180,7 +180,7 @@ pub enum StaticTeError {
 /// delta <= c_m. Returns delta and the loads k_i max(0, delta - c_i).
 pub fn contact_solution(k: &[f64], c: &[f64], w: f64) -> (f64, [f64; MAX_PAIRS]) {
     let n = k.len().min(MAX_PAIRS);
-    let mut order = [0usize, 1, 2];
+    let mut order: [usize; MAX_PAIRS] = std::array::from_fn(|i| i);
     order[..n].sort_by(|&a, &b| c[a].total_cmp(&c[b]));
     let (mut sk, mut skc, mut delta) = (0.0, 0.0, f64::NAN);
     for m in 0..n {
