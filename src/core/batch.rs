@@ -63,6 +63,20 @@ pub enum BatchPath {
 }
 
 impl BatchPath {
+    /// Every path, with the name [`BatchPath::parse`] takes.
+    pub const ALL: [(BatchPath, &'static str); 3] =
+        [(BatchPath::Vector, "vector"), (BatchPath::Portable, "portable"), (BatchPath::Scalar, "scalar")];
+
+    /// The path's name: "vector", "portable" or "scalar".
+    pub fn name(self) -> &'static str {
+        BatchPath::ALL.iter().find(|(p, _)| *p == self).map_or("vector", |(_, n)| n)
+    }
+
+    /// The path named `name` (see [`BatchPath::ALL`]); None for another name.
+    pub fn parse(name: &str) -> Option<BatchPath> {
+        BatchPath::ALL.iter().find(|(_, n)| *n == name).map(|(p, _)| *p)
+    }
+
     /// Whether this path runs the batched integrator on this CPU: the
     /// vector path without AVX2 is the scalar one (the portable build is
     /// slower than the scalar runs, see docs/performance.md).

@@ -25,6 +25,7 @@ pub mod error;
 pub mod frame;
 pub mod info;
 pub mod iso;
+pub mod lanes;
 pub mod paper_equations;
 pub mod paramfile;
 pub mod progress;

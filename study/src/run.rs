@@ -215,9 +215,7 @@ pub fn run_realisations_until(
     path: BatchPath,
     cancel: &dyn Cancel,
 ) -> Vec<Result<RunStats, StudyError>> {
-    // A lone realisation takes the scalar path: it would leave three lanes idle.
-    let lone = |chunk: &[u32]| if chunk.len() == 1 { BatchPath::Scalar } else { path };
-    seeds.chunks(LANES).flat_map(|chunk| run_batch_until(model, chunk, spec, lone(chunk), cancel)).collect()
+    seeds.chunks(LANES).flat_map(|chunk| run_batch_until(model, chunk, spec, crate::lanes::for_batch(path, chunk.len()), cancel)).collect()
 }
 
 /// [`run_realisations_until`] of one batch (1 to [`LANES`] seeds).

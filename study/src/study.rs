@@ -8,7 +8,7 @@ use crate::run::{dynamic_load_torque, run_realisations_until, RunSpec, RunStats,
 use crate::signal::{self, Estimate, Psd};
 use crate::step::{self, StepSpec, StepStudy};
 use crate::{Case, StudyConfig, StudyError};
-use gearpair::core::batch::{BatchPath, LANES};
+use gearpair::core::batch::LANES;
 use gearpair::core::registry::Key;
 use gearpair::core::{FrictionDirection, Model, ParamSet, Params};
 use rayon::prelude::*;
@@ -151,11 +151,12 @@ impl Runner for Local {
     fn run(&self, batch: &Batch<'_>) -> Result<Vec<RunStats>, StudyError> {
         // The seeds in batches of LANES, each advanced in vector lanes
         // (gearpair::core::batch; bitwise the realisations one by one).
+        let path = crate::lanes::path()?;
         let outcomes: Vec<Vec<Result<RunStats, StudyError>>> = batch
             .seeds
             .par_chunks(lanes_per_batch(batch.seeds.len()))
             .map(|seeds| {
-                let out = run_realisations_until(batch.model, seeds, batch.spec, BatchPath::Vector, batch.cancel);
+                let out = run_realisations_until(batch.model, seeds, batch.spec, path, batch.cancel);
                 batch.progress.inc(seeds.len() as u64);
                 out
             })
@@ -393,6 +394,7 @@ pub fn run_study_on(cfg: StudyConfig, runner: &dyn Runner) -> Result<StudyResult
 /// runner (each [`Batch`] carries it); bitwise the same otherwise.
 pub fn run_study_until(cfg: StudyConfig, runner: &dyn Runner, cancel: &dyn Cancel) -> Result<StudyResult, StudyError> {
     let start = Instant::now();
+    crate::lanes::path()?; // a bad GEARPAIR_SIMD refused before any work
     let model = Arc::new(Model::new(&cfg.params)?);
     let Resolved { t_discard, nperseg } = cfg.resolve(&model)?;
     // One load torque for every case, from the deterministic case B's dynamic balance.

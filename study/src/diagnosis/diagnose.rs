@@ -296,9 +296,9 @@ pub fn samples_each<T: Send>(
     cancel: &dyn Cancel,
     each: &(dyn Fn(u32, Samples) -> Result<T, StudyError> + Sync),
 ) -> Result<Vec<T>, StudyError> {
+    let path = crate::lanes::path()?;
     let batch = |chunk: &[u32]| -> Vec<Result<T, StudyError>> {
-        // A lone realisation takes the scalar path: it would leave three lanes idle.
-        let path = if chunk.len() == 1 { BatchPath::Scalar } else { BatchPath::Vector };
+        let path = crate::lanes::for_batch(path, chunk.len());
         let out = samples_batch(model, chunk, u, grid, outputs, path, cancel);
         chunk.iter().zip(out).map(|(&seed, s)| s.and_then(|s| each(seed, s))).collect()
     };
@@ -401,6 +401,7 @@ pub type Progress<'a> = &'a (dyn Fn(usize, usize) -> Result<(), StudyError> + Sy
 /// is set (polled once an output sample) and calling `progress(done,
 /// total)` after each realisation; bitwise [`run_diagnose`].
 pub fn run_diagnose_until(cfg: &DiagnoseConfig, cancel: &dyn Cancel, progress: Progress<'_>) -> Result<Diagnosis, StudyError> {
+    crate::lanes::path()?; // a bad GEARPAIR_SIMD refused before any work
     let total = cfg.realisations * (1 + cfg.sizes.len());
     let done = crate::progress::Ordered::default();
     let healthy_params = cfg.params.clone();
