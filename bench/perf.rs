@@ -138,6 +138,32 @@ fn count(n: u64) {
     black_box(s.state_now());
 }
 
+/// N grid steps of one realisation, one per advance with the outputs
+/// after each (as the study and the sweep record).
+fn count_sampled(n: u64) {
+    let p = Params::default();
+    let mut s = sim(&p);
+    let mut sum = 0.0;
+    for k in 1..=n {
+        s.advance_to(k as f64 * p.h).expect("run");
+        sum += s.outputs().mesh.dte;
+    }
+    black_box(sum);
+}
+
+/// [`count_sampled`] of LANES realisations in one SimBatch on `path`.
+fn count_batch_sampled(n: u64, path: BatchPath) {
+    let p = Params::default();
+    let model = Arc::new(Model::new(&p).expect("model"));
+    let mut b = SimBatch::from_seeds(&model, &batch_seeds(), 0.0, inputs(&p), path).expect("batch");
+    let mut sum = 0.0;
+    for k in 1..=n {
+        b.advance_to(k as f64 * p.h).iter().for_each(|r| r.as_ref().map(|_| ()).expect("run"));
+        sum += b.lanes().iter().map(|s| s.outputs().mesh.dte).sum::<f64>();
+    }
+    black_box(sum);
+}
+
 /// The seeds of a batch here: SEED and the next LANES - 1.
 fn batch_seeds() -> [u32; LANES] {
     std::array::from_fn(|l| SEED + l as u32)
@@ -177,6 +203,34 @@ fn batch(t_sim: f64, reps: usize) {
     println!("batch_portable_vs_scalar {:.3}", best[2] / best[0]);
     println!("batch_lanes {LANES}");
     println!("batch_avx2 {}", is_x86_feature_detected!("avx2") as u8);
+    batch_sampled(&model, u, t_sim / 10.0, reps);
+}
+
+/// [`batch`]'s runs as the study and the sweep take them: one grid step
+/// per advance and the outputs of every lane after each (the study's
+/// output interval is its step), scalar against the vector path, best of
+/// `reps`, over `t_sim` s.
+fn batch_sampled(model: &Arc<Model>, u: Inputs, t_sim: f64, reps: usize) {
+    let h = model.params.h;
+    let n = (t_sim / h).round() as u64;
+    let mut best = [0.0f64; 2];
+    for _ in 0..reps {
+        for (i, path) in [BatchPath::Scalar, BatchPath::Vector].into_iter().enumerate() {
+            let mut b = SimBatch::from_seeds(model, &batch_seeds(), 0.0, u, path).expect("batch");
+            let mut sum = 0.0;
+            let c0 = thread_cpu();
+            for k in 1..=n {
+                b.advance_to(k as f64 * h).iter().for_each(|r| r.as_ref().map(|_| ()).expect("run"));
+                sum += b.lanes().iter().map(|s| s.outputs().mesh.dte).sum::<f64>();
+            }
+            let cpu = thread_cpu() - c0;
+            black_box(sum);
+            best[i] = best[i].max((n * LANES as u64) as f64 / cpu);
+        }
+    }
+    println!("batch_sampled_scalar_realisation_steps_per_cpu_s {:.0}", best[0]);
+    println!("batch_sampled_vector_realisation_steps_per_cpu_s {:.0}", best[1]);
+    println!("batch_sampled_vector_vs_scalar {:.3}", best[1] / best[0]);
 }
 
 /// N grid steps of each of LANES realisations in one SimBatch advance on
@@ -478,6 +532,9 @@ fn main() {
         Some("cancel") => cancel(arg(&a, 1, 1.0), arg(&a, 2, 5)),
         Some("h") => println!("{:e}", Params::default().h),
         Some("count") => count(arg(&a, 1, 10000)),
+        Some("count-sampled") => count_sampled(arg(&a, 1, 10000)),
+        Some("count-batch-sampled") => count_batch_sampled(arg(&a, 1, 10000), BatchPath::Vector),
+        Some("count-batch-sampled-scalar") => count_batch_sampled(arg(&a, 1, 10000), BatchPath::Scalar),
         Some("count-baseline") => count_baseline(arg(&a, 1, 10000)),
         Some("setup") => setup(arg(&a, 1, 20)),
         Some("batch") => batch(arg(&a, 1, 0.2), arg(&a, 2, 3)),
@@ -489,7 +546,7 @@ fn main() {
         Some("fingerprint") => fingerprint(arg(&a, 1, 0.1)),
         Some("sweep") => sweep(arg(&a, 1, 18), arg(&a, 2, 4)),
         _ => {
-            eprintln!("usage: perf h | rk4 T REPS | cancel T REPS | count N | count-baseline N | batch T REPS | count-batch[-portable|-scalar] N | setup REPS | ensemble N T | sweep P R | dump DIR T | fingerprint T");
+            eprintln!("usage: perf h | rk4 T REPS | cancel T REPS | count N | count-sampled N | count-batch-sampled[-scalar] N | count-baseline N | batch T REPS | count-batch[-portable|-scalar] N | setup REPS | ensemble N T | sweep P R | dump DIR T | fingerprint T");
             std::process::exit(2);
         }
     }
