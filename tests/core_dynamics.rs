@@ -410,6 +410,20 @@ fn light_loads_start_in_contact_and_balance_in_proportion() {
     // the mesh at the first guess dte = F/k_m there.
     let p = deterministic(Params::default());
     let rated = balanced_load_torque(&p, T_IN, p.omega0).unwrap();
+    // Below some 30 N m (1.3 % of rated) the TE's rate times the mesh
+    // damping exceeds the static mesh force where the TE grows: the mesh
+    // opens there and no quasi-static balance exists. Refused, as is a
+    // drive torque that pushes the back flank, not averaged over Newton's
+    // last iterates (1 N m gave half the balance, -T_IN gave 0).
+    for t_in in [1.0, -T_IN] {
+        match balanced_load_torque(&p, t_in, p.omega0) {
+            Err(e @ ParamError::NoBalance { failed, positions: 64, .. }) => {
+                assert!(failed > 0 && e.to_string().contains("--t-load"), "{e}");
+            }
+            other => panic!("T_in = {t_in} N m: {other:?}"),
+        }
+    }
+    assert_eq!(balanced_load_torque(&p, 0.0, p.omega0).unwrap(), 0.0, "no drive torque, no load");
     for share in [0.05, 0.1, 0.25, 0.5] {
         let t_load = balanced_load_torque(&p, share * T_IN, p.omega0).unwrap();
         assert!((t_load / (share * rated) - 1.0).abs() < 5e-3, "{share}: {t_load} against {}", share * rated);

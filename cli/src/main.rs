@@ -7,7 +7,7 @@
 use clap::Parser;
 use gearpair::core::profile::StaticTeError;
 use gearpair::core::registry::{self, Access, Kind, Var};
-use gearpair::core::{Model, ParamError, ParamSet, SimError, T_IN_RATED};
+use gearpair::core::{Inputs, Model, ParamError, ParamSet, SimError, T_IN_RATED};
 use gearpair_build::PackageError;
 use gearpair_cli::cli::{
     outputs, outputs_help, Cli, Command, DiagnoseArgs, InfoArgs, ParamArgs, SimulateArgs, StaticTeArgs, StepArgs, StudyArgs, SweepArgs,
@@ -107,11 +107,11 @@ fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     run_length((StudyKey::Duration.names(), a.duration), (StudyKey::Interval.names(), a.interval), p.params.h, Flag)?;
     finite(flag(StudyKey::TIn), a.t_in)?;
     let chosen = chosen_outputs(&a.outputs)?;
-    let mut inputs = study_inputs(&p.params, a.t_in)?;
-    if let Some(t) = a.t_load {
-        finite(T_LOAD.flag, t)?;
-        inputs.t_load = t;
-    }
+    // T_load balances T_in less the friction loss, unless it is given.
+    let inputs = match a.t_load {
+        Some(t_load) => Inputs { t_in: a.t_in, t_load: finite(T_LOAD.flag, t_load)?, omega_in: p.params.omega0 },
+        None => study_inputs(&p.params, a.t_in)?,
+    };
     let schedule = gearpair_study::simulate::Schedule::constant(inputs);
     let rows = gearpair_study::simulate::Rows::new(Arc::new(Model::new(&p.params)?), p.seed, schedule, a.duration, a.interval)
         .map_err(CliError::Stopped)?;

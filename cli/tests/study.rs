@@ -254,6 +254,20 @@ fn cli_bad_flag_exits_2() {
     }
 }
 
+/// A drive torque so light that no load torque balances it quasi-statically
+/// is refused with the reason and the way out (the load torque given), which
+/// then runs.
+#[test]
+fn cli_a_drive_torque_with_no_balance_needs_the_load_torque_given() {
+    let o = gearpair(&["simulate", "--t-in", "1", "--duration", "1e-4"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("no load torque balances T_in = 1 N m at 2000 rpm") && err.contains("--t-load"), "{err}");
+    let o = gearpair(&["simulate", "--t-in", "1", "--t-load", "0.78", "--duration", "1e-4"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 1 + 11, "a header and 11 rows");
+}
+
 /// The command line refuses bad study settings with exit code 2 and the
 /// study crate's message for them (the one the Python package gives, with
 /// the keyword's name), which says what was given and what is allowed.

@@ -900,20 +900,30 @@ pub fn check_state(m: &Model, s: &SimState) -> Result<(), StateInvalid> {
 /// [N m] on average over a mesh cycle at pinion speed `omega_p` [rad/s]: the
 /// quasi-static gear torque of the deterministic model (random sources and
 /// pitch deviations off) averaged over 64 pinion positions. It equals
-/// t_in r_bg / r_bp less the mean friction loss.
+/// t_in r_bg / r_bp less the mean friction loss. [`ParamError::NoBalance`]
+/// when the equilibrium is not found at every position (a drive torque
+/// that is not positive, or one so light that the mesh opens): an average
+/// over Newton's last iterates there would be no balance at all.
 pub fn balanced_load_torque(p: &Params, t_in: f64, omega_p: f64) -> Result<f64, ParamError> {
     let q = Params { drive_mode: DriveMode::Torque, ..p.deterministic() };
     let m = Model::new(&q)?;
     let r = Realisation::new(&q, 0);
     const N: usize = 64;
     let ramp = InputRamp::constant(Inputs { t_in, t_load: 0.0, omega_in: omega_p });
-    let mut sum = 0.0;
+    let (mut sum, mut failed, mut residual) = (0.0, 0, 0.0f64);
     for i in 0..N {
         let theta_p = (i as f64 + 0.5) / N as f64 * m.geo.p_b / m.geo.pinion.r_b;
-        let y = static_equilibrium(&m, &r, 0.0, theta_p, omega_p, &ramp).y;
+        let eq = static_equilibrium(&m, &r, 0.0, theta_p, omega_p, &ramp);
+        if let Some(nc) = eq.not_converged {
+            failed += 1;
+            residual = residual.max(nc.residual);
+        }
         let mut noise = NoiseCache::default();
-        let dy = m.rhs(&r, 0.0, &y, &ramp.u, &mut noise).0;
+        let dy = m.rhs(&r, 0.0, &eq.y, &ramp.u, &mut noise).0;
         sum += dy[WG] * q.gear.inertia;
+    }
+    if failed > 0 {
+        return Err(ParamError::NoBalance { t_in, omega_p, failed, positions: N, residual });
     }
     Ok(sum / N as f64)
 }
