@@ -11,7 +11,7 @@ use gearpair_study::sweep::{Curve, Leg, SweepResult};
 use plotters::prelude::*;
 use std::path::Path;
 
-/// The x axis of a figure: pinion speed [rpm] or mesh frequency [Hz].
+/// The x axis of a figure: pinion speed \[rpm\] or mesh frequency \[Hz\].
 #[derive(Clone, Copy, PartialEq)]
 enum Axis {
     Speed,
@@ -26,7 +26,7 @@ impl Axis {
         }
     }
 
-    /// x of a pinion speed [rpm].
+    /// x of a pinion speed \[rpm\].
     fn x(self, res: &SweepResult, n_rpm: f64) -> f64 {
         match self {
             Axis::Speed => n_rpm,

@@ -182,7 +182,7 @@ fn run_simulation(
     Ok(Columns { time, cols, start })
 }
 
-/// Wall time between two progress reports of `simulate` [s].
+/// Wall time between two progress reports of `simulate` \[s\].
 const PROGRESS_EVERY: f64 = 0.2;
 
 /// A number of seconds given to `what` (an int or a float, not a bool or a string).

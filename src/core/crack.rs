@@ -47,9 +47,9 @@ use super::stiffness::{fillet_compliance, root_segment_compliance, tooth_complia
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Crack {
     /// Crack depth q: the length of the crack along its path from the root
-    /// point of the flank [m]; 0 is no crack.
+    /// point of the flank \[m\]; 0 is no crack.
     pub q: f64,
-    /// Crack angle nu between the crack path and the tooth centreline [rad],
+    /// Crack angle nu between the crack path and the tooth centreline \[rad\],
     /// in (0, pi/2].
     pub nu: f64,
 }
@@ -74,7 +74,7 @@ impl Crack {
 }
 
 /// The end of the integration (the root of the modelled involute) as a load
-/// section angle [rad]: alpha_2, or alpha_5 = alpha_2 - sqrt((r_f/r_b)^2 - 1)
+/// section angle \[rad\]: alpha_2, or alpha_5 = alpha_2 - sqrt((r_f/r_b)^2 - 1)
 /// when the root circle lies above the base circle (core::stiffness).
 fn root_angle(w: &Wheel) -> f64 {
     if w.r_f > w.r_b {
@@ -84,21 +84,21 @@ fn root_angle(w: &Wheel) -> f64 {
     }
 }
 
-/// Half thickness h_x / r_b of the section at load section angle `a` [rad]:
+/// Half thickness h_x / r_b of the section at load section angle `a` \[rad\]:
 /// sin(a) + (alpha_2 - a) cos(a) (core::stiffness).
 fn half_thickness(a2: f64, a: f64) -> f64 {
     sin(a) + (a2 - a) * cos(a)
 }
 
 /// Half thickness h_0 of tooth `w` at the root point where the crack starts
-/// [m]: r_b sin(alpha_2) (the base circle, and the straight segment below
+/// \[m\]: r_b sin(alpha_2) (the base circle, and the straight segment below
 /// it) when r_f <= r_b, else that of the involute at the root circle.
 pub fn root_half_thickness(w: &Wheel) -> f64 {
     w.r_b * half_thickness(w.alpha2, root_angle(w))
 }
 
-/// The deepest crack the model supports at crack angle `nu` [rad] in
-/// (0, pi/2] on tooth `w` [m]: q_max = h_0 / sin(nu), where the crack tip
+/// The deepest crack the model supports at crack angle `nu` \[rad\] in
+/// (0, pi/2] on tooth `w` \[m\]: q_max = h_0 / sin(nu), where the crack tip
 /// reaches the tooth centreline (h_q = 0; Wu et al. 2008's case 1 ends there).
 pub fn crack_depth_limit(w: &Wheel, nu: f64) -> f64 {
     root_half_thickness(w) / sin(nu)
@@ -135,7 +135,7 @@ fn beam_integrals(q: &Quadrature, a2: f64, alpha1: f64, lo: f64, hi: f64, e: f64
     [ib * half, is * half, ia * half]
 }
 
-/// The load section angle a_g [rad] of the section g_c where the half
+/// The load section angle a_g \[rad\] of the section g_c where the half
 /// thickness h_x falls to the crack tip's h_q, between the load at `lower`
 /// and the tooth's widest section a = 0 (h_x = alpha_2 r_b); `lower` itself
 /// when h_x >= h_q all the way up to the load (Wu et al. 2008's alpha_g:
@@ -161,9 +161,9 @@ fn crack_section_angle(a2: f64, lower: f64, hq_r: f64) -> f64 {
 }
 
 /// Compliances of tooth `w` with the root crack `crack`, loaded at load
-/// angle `alpha1` [rad] (arguments as [`tooth_compliance`]: `e` Young's
-/// modulus [Pa], `nu` Poisson's ratio, `b` face width [m], `r_hub` bore
-/// radius [m]), each in m/N: the potential energy method of Tian (2004) and
+/// angle `alpha1` \[rad\] (arguments as [`tooth_compliance`]: `e` Young's
+/// modulus \[Pa\], `nu` Poisson's ratio, `b` face width \[m\], `r_hub` bore
+/// radius \[m\]), each in m/N: the potential energy method of Tian (2004) and
 /// Wu, Zuo & Parey (2008; see the module's text). `crack` must
 /// pass [`Crack::validate`] for `w`; q = 0 gives [`tooth_compliance`]
 /// bitwise.

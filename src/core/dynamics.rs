@@ -8,16 +8,16 @@
 //! t = (cos alpha_w, -sin alpha_w), perpendicular to it.
 //!
 //! Per tooth pair i in mesh, with contact position s_i from the pitch point:
-//! - delta_i = n.(u_p - u_g) + r_bp theta_p - r_bg theta_g + e(t) + e_pitch,i   [m]
+//! - delta_i = n.(u_p - u_g) + r_bp theta_p - r_bg theta_g + e(t) + e_pitch,i   \[m\]
 //! - P_i = max(0, k_i delta_i + c_i d(delta_i)/dt) for delta_i > 0; back flank
 //!   P_i = min(0, k_i (delta_i + j) + c_i d(delta_i)/dt) for delta_i < -j
-//!   (backlash j); zero in between (contact loss)                              [N]
+//!   (backlash j); zero in between (contact loss)                              \[N\]
 //! - with a tip relief (docs/model.md, section 2b; [`super::profile`]) the
 //!   drive flank's delta_i is delta_i - C(s_i), its rate
-//!   d(delta_i)/dt - C'(s_i) r_bp omega_p (Harris 1958)                       [m]
+//!   d(delta_i)/dt - C'(s_i) r_bp omega_p (Harris 1958)                       \[m\]
 //! - sliding speed v_s,i = omega_p X_p,i - omega_g X_g,i - t.(v_p - v_g), arms
 //!   X_p = r_bp tan(alpha_w) + s_i, X_g = r_bg tan(alpha_w) - s_i               [m/s]
-//! - friction F_i = lambda_i mu |P_i|, lambda_i = v_s / sqrt(v_s^2 + v_reg^2)   [N]
+//! - friction F_i = lambda_i mu |P_i|, lambda_i = v_s / sqrt(v_s^2 + v_reg^2)   \[N\]
 //!   (Vaishya & Singh 2001; He, Gunda & Singh 2007)
 //!
 //! Forces on the pinion: -P_i n + F_i t, torque -P_i r_bp - F_i X_p,i; on the
@@ -79,27 +79,27 @@ impl InputRamp {
 pub struct MeshState {
     /// Pairs in mesh.
     pub n_pairs: usize,
-    /// Total normal force sum P_i [N] (negative on the back flank).
+    /// Total normal force sum P_i \[N\] (negative on the back flank).
     pub force: f64,
-    /// Total friction force sum F_i [N].
+    /// Total friction force sum F_i \[N\].
     pub friction: f64,
     /// Mesh stiffness sum k_i [N/m].
     pub stiffness: f64,
-    /// Dynamic transmission error n.(u_p - u_g) + r_bp theta_p - r_bg theta_g [m].
+    /// Dynamic transmission error n.(u_p - u_g) + r_bp theta_p - r_bg theta_g \[m\].
     pub dte: f64,
     /// Its rate d(dte)/dt = n.(v_p - v_g) + r_bp omega_p - r_bg omega_g [m/s].
     pub dte_rate: f64,
-    /// Transmission error e(t) (harmonic + random, without pitch deviations) [m].
+    /// Transmission error e(t) (harmonic + random, without pitch deviations) \[m\].
     pub te: f64,
     /// Friction coefficient mu(t) [-].
     pub mu: f64,
-    /// Contact position s of the pair nearest the pitch point [m].
+    /// Contact position s of the pair nearest the pitch point \[m\].
     pub s: f64,
     /// Contact state: 1 drive flank, 0 contact lost, -1 back flank.
     pub contact: i32,
     /// Torque on the pinion from the drive (T_in or the shaft) [N m].
     pub drive_torque: f64,
-    /// Support forces on the pinion and gear [N]: (x_p, y_p, x_g, y_g).
+    /// Support forces on the pinion and gear \[N\]: (x_p, y_p, x_g, y_g).
     pub bearing: [f64; 4],
 }
 
@@ -132,9 +132,9 @@ pub struct Model {
     pub faults: Faults,
     /// Mean mesh stiffness k_m [N/m].
     pub k_mean: f64,
-    /// Equivalent torsional mass m_e = I_p I_g / (I_p r_bg^2 + I_g r_bp^2) [kg].
+    /// Equivalent torsional mass m_e = I_p I_g / (I_p r_bg^2 + I_g r_bp^2) \[kg\].
     pub m_e: f64,
-    /// Mesh damping per unit pair stiffness c_i / k_i = c_m / k_m [s].
+    /// Mesh damping per unit pair stiffness c_i / k_i = c_m / k_m \[s\].
     pub beta_mesh: f64,
     /// Support damping [N s/m]: (x_p, y_p, x_g, y_g).
     pub c_bearing: [f64; 4],
@@ -156,7 +156,7 @@ pub struct Model {
     pub(super) inv_p_b: f64,
     /// Phase of the TE harmonic in turns phi / (2 pi) [-].
     pub(super) phi_turns: f64,
-    /// Mesh phase where the oldest pair leaves contact, g_alpha mod p_b [m].
+    /// Mesh phase where the oldest pair leaves contact, g_alpha mod p_b \[m\].
     pub(super) psi_exit: f64,
     /// Gear speed at the operating point init.omega z_p / z_g [rad/s].
     pub(super) omega_g0: f64,
@@ -217,7 +217,7 @@ impl Model {
         })
     }
 
-    /// Dynamic transmission error n.(u_p - u_g) + r_bp theta_p - r_bg theta_g [m].
+    /// Dynamic transmission error n.(u_p - u_g) + r_bp theta_p - r_bg theta_g \[m\].
     #[inline(always)]
     pub fn dte(&self, y: &State) -> f64 {
         let [sa, ca] = self.n;
@@ -230,7 +230,7 @@ impl Model {
         self.inv_p_b
     }
 
-    /// Mesh phase psi at which the oldest pair leaves contact, g_alpha mod p_b [m].
+    /// Mesh phase psi at which the oldest pair leaves contact, g_alpha mod p_b \[m\].
     #[inline(always)]
     pub fn psi_exit(&self) -> f64 {
         self.psi_exit
@@ -247,13 +247,13 @@ impl Model {
         self.beta_mesh * self.k_mean
     }
 
-    /// Mesh frequency z_p omega_p / (2 pi) [Hz] at pinion speed omega_p [rad/s].
+    /// Mesh frequency z_p omega_p / (2 pi) \[Hz\] at pinion speed omega_p [rad/s].
     pub fn mesh_frequency(&self, omega_p: f64) -> f64 {
         self.zp * omega_p / (2.0 * std::f64::consts::PI)
     }
 
-    /// The smooth piece of the right-hand side that holds at time t [s] and
-    /// pinion angle theta_p [rad]: the pairs in mesh and the noise segment.
+    /// The smooth piece of the right-hand side that holds at time t \[s\] and
+    /// pinion angle theta_p \[rad\]: the pairs in mesh and the noise segment.
     #[inline(always)]
     pub fn frame_at(&self, t: f64, theta_p: f64) -> Frame {
         let (cycles, cycle) = floor_split(self.r_bp * theta_p * self.inv_p_b);
@@ -262,7 +262,7 @@ impl Model {
         Frame { cycle, cycles, n_pairs: c.n, sample, sample_f }
     }
 
-    /// Right-hand side dy/dt at time t [s] for the realisation `r`.
+    /// Right-hand side dy/dt at time t \[s\] for the realisation `r`.
     /// `noise` is a cache (see [`NoiseCache`]); it never changes the result.
     #[inline(always)]
     pub fn rhs(&self, r: &Realisation, t: f64, y: &State, u: &Inputs, noise: &mut NoiseCache) -> (State, MeshState) {
@@ -447,7 +447,7 @@ impl Model {
         Linearised { mass, k, c }
     }
 
-    /// Natural frequencies [Hz] of the undamped linearised system (6 DOF,
+    /// Natural frequencies \[Hz\] of the undamped linearised system (6 DOF,
     /// ascending; the first is the rigid rotation, 0).
     pub fn natural_frequencies(&self) -> [f64; 6] {
         use nalgebra::SMatrix;
@@ -465,7 +465,7 @@ impl Model {
 
     /// Slowest decay of the free vibration of the damped linearised system:
     /// (the smallest decay rate -Re(lambda) over the vibrating modes [1/s],
-    /// the damped frequency of that mode [Hz]); the rigid rotation
+    /// the damped frequency of that mode \[Hz\]); the rigid rotation
     /// (lambda = 0) is left out.
     pub fn slowest_decay(&self) -> (f64, f64) {
         use nalgebra::SMatrix;
@@ -494,7 +494,7 @@ impl Model {
     }
 
     /// Time for the start-up transient to decay to 1e-3 of its initial
-    /// amplitude, ln(1000) / (slowest decay rate) [s].
+    /// amplitude, ln(1000) / (slowest decay rate) \[s\].
     pub fn settling_time(&self) -> f64 {
         math::ln(1000.0) / self.slowest_decay().0
     }
@@ -520,7 +520,7 @@ impl Model {
         }
     }
 
-    /// Mesh stiffness sum_i k_i [N/m] at mesh phase `psi` in [0, p_b) [m] of
+    /// Mesh stiffness sum_i k_i [N/m] at mesh phase `psi` in [0, p_b) \[m\] of
     /// mesh cycle `cycle` (the roll distance r_bp theta_p is
     /// cycle p_b + psi), with the faults of the teeth in mesh: a function of
     /// the phase and the cycle's whole number, so a fault of the pinion

@@ -58,10 +58,10 @@ pub enum ParamError {
         .t1t2 * 1e3
     )]
     TipInterference {
-        /// Start and end of contact from T1 [m].
+        /// Start and end of contact from T1 \[m\].
         start: f64,
         end: f64,
-        /// Distance T1T2 [m].
+        /// Distance T1T2 \[m\].
         t1t2: f64,
     },
     #[error("transverse contact ratio {eps:.4} is outside [1, {max}): the model needs continuous contact")]
@@ -69,7 +69,7 @@ pub enum ParamError {
     #[error("{wheel} teeth are pointed: tip thickness {:.3} mm", .tip * 1e3)]
     PointedTeeth {
         wheel: &'static str,
-        /// Tip thickness [m] (not positive).
+        /// Tip thickness \[m\] (not positive).
         tip: f64,
     },
     #[error("{wheel} root radius is not positive")]
@@ -145,16 +145,16 @@ pub enum CrackError {
         Num(.nu.to_degrees())
     )]
     DepthOutOfRange {
-        /// Crack depth [m].
+        /// Crack depth \[m\].
         q: f64,
-        /// Largest depth the model supports [m].
+        /// Largest depth the model supports \[m\].
         limit: f64,
-        /// Crack angle [rad].
+        /// Crack angle \[rad\].
         nu: f64,
     },
     #[error("crack angle nu: value {} rad is outside (0, pi/2] rad (0 to 90 deg from the tooth centreline, 0 excluded)", Num(*.nu))]
     AngleOutOfRange {
-        /// Crack angle [rad].
+        /// Crack angle \[rad\].
         nu: f64,
     },
 }
@@ -176,7 +176,7 @@ pub enum SimError {
         Num(*.t)
     )]
     Diverged {
-        /// Time by which it diverged [s].
+        /// Time by which it diverged \[s\].
         t: f64,
     },
     #[error("non-finite outputs at t = {} s (step solver.h too large, or an unstable parameter set); the state before the step is kept", Num(*.t))]

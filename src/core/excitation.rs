@@ -183,7 +183,7 @@ impl Default for NoiseCache {
     }
 }
 
-/// One value per tooth, fixed for a realisation: pitch deviations [m].
+/// One value per tooth, fixed for a realisation: pitch deviations \[m\].
 pub fn tooth_deviations(seed: u32, source: Source, z: u32, sigma: f64) -> Vec<f64> {
     (0..z as i64).map(|i| sigma * gaussian(seed, source, i)).collect()
 }
@@ -194,9 +194,9 @@ pub fn tooth_deviations(seed: u32, source: Source, z: u32, sigma: f64) -> Vec<f6
 #[derive(Clone, Debug, PartialEq)]
 pub struct Realisation {
     pub seed: u32,
-    /// Pitch deviation of each pinion tooth [m].
+    /// Pitch deviation of each pinion tooth \[m\].
     pub pitch_p: Vec<f64>,
-    /// Pitch deviation of each gear tooth [m].
+    /// Pitch deviation of each gear tooth \[m\].
     pub pitch_g: Vec<f64>,
 }
 

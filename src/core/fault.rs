@@ -53,13 +53,13 @@ struct FaultyTooth {
     /// The pair stiffness of this tooth with a healthy mate where it differs
     /// from the healthy pair's (a crack); None: the healthy table.
     k: Option<Box<PairTable>>,
-    /// Spall on the line of action, [s_lo, s_hi] from T1 [m], and the width
+    /// Spall on the line of action, [s_lo, s_hi] from T1 \[m\], and the width
     /// kept 1 - a [-]; an empty range when there is none.
     spall_lo: f64,
     spall_hi: f64,
     width: f64,
     /// The contact on this tooth is lost beyond this position: s_t1 >
-    /// `cut_hi` (a chipped pinion tip) or s_t1 < `cut_lo` (a chipped gear tip) [m].
+    /// `cut_hi` (a chipped pinion tip) or s_t1 < `cut_lo` (a chipped gear tip) \[m\].
     cut_lo: f64,
     cut_hi: f64,
 }
@@ -131,7 +131,7 @@ impl Side {
         }
     }
 
-    /// Roll length L on this wheel's flank of the contact at `s_t1` [m].
+    /// Roll length L on this wheel's flank of the contact at `s_t1` \[m\].
     fn roll_length(self, g: &Geometry, s_t1: f64) -> f64 {
         match self {
             Side::Pinion => s_t1,
@@ -139,7 +139,7 @@ impl Side {
         }
     }
 
-    /// The active profile of this wheel's flank as roll lengths [m]: from
+    /// The active profile of this wheel's flank as roll lengths \[m\]: from
     /// the lowest point of contact (the mate's tip) to the tip.
     fn active_profile(self, g: &Geometry) -> (f64, f64) {
         let (a, b) = (self.roll_length(g, g.s_t1_start), self.roll_length(g, g.s_t1_end));

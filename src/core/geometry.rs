@@ -46,18 +46,18 @@ pub struct Wheel {
     pub z: u32,
     /// Profile shift coefficient [-].
     pub x: f64,
-    /// Reference (pitch) radius r = m z / 2 [m].
+    /// Reference (pitch) radius r = m z / 2 \[m\].
     pub r: f64,
-    /// Base radius r_b = r cos(alpha0) [m].
+    /// Base radius r_b = r cos(alpha0) \[m\].
     pub r_b: f64,
-    /// Tip radius r_a = r + m (h_a* + x) [m] (no tip shortening).
+    /// Tip radius r_a = r + m (h_a* + x) \[m\] (no tip shortening).
     pub r_a: f64,
-    /// Root radius r_f = r - m (h_f* - x) [m].
+    /// Root radius r_f = r - m (h_f* - x) \[m\].
     pub r_f: f64,
-    /// Half tooth angle on the base circle alpha_2 = pi/(2z) + inv(alpha0) + 2 x tan(alpha0)/z [rad].
+    /// Half tooth angle on the base circle alpha_2 = pi/(2z) + inv(alpha0) + 2 x tan(alpha0)/z \[rad\].
     pub alpha2: f64,
     /// Half angle of the tooth thickness at the root circle theta_f (from the
-    /// generating rack, Sainsot et al. 2004) [rad].
+    /// generating rack, Sainsot et al. 2004) \[rad\].
     pub theta_f: f64,
 }
 
@@ -66,25 +66,25 @@ pub struct Wheel {
 pub struct Geometry {
     pub pinion: Wheel,
     pub gear: Wheel,
-    /// Module [m].
+    /// Module \[m\].
     pub m: f64,
-    /// Standard pressure angle alpha0 [rad].
+    /// Standard pressure angle alpha0 \[rad\].
     pub alpha0: f64,
-    /// Working pressure angle alpha_w [rad].
+    /// Working pressure angle alpha_w \[rad\].
     pub alpha_w: f64,
-    /// Working centre distance a_w [m].
+    /// Working centre distance a_w \[m\].
     pub a_w: f64,
-    /// Base pitch p_b = pi m cos(alpha0) [m].
+    /// Base pitch p_b = pi m cos(alpha0) \[m\].
     pub p_b: f64,
-    /// Distance T1T2 = a_w sin(alpha_w) between the tangency points [m].
+    /// Distance T1T2 = a_w sin(alpha_w) between the tangency points \[m\].
     pub l_t1t2: f64,
-    /// Pitch point from T1: r_bp tan(alpha_w) [m].
+    /// Pitch point from T1: r_bp tan(alpha_w) \[m\].
     pub s_t1_pitch: f64,
-    /// Start of contact (gear tip) from T1 [m].
+    /// Start of contact (gear tip) from T1 \[m\].
     pub s_t1_start: f64,
-    /// End of contact (pinion tip) from T1 [m].
+    /// End of contact (pinion tip) from T1 \[m\].
     pub s_t1_end: f64,
-    /// Length of the path of contact g_alpha [m].
+    /// Length of the path of contact g_alpha \[m\].
     pub g_alpha: f64,
     /// Transverse contact ratio eps_alpha = g_alpha / p_b [-].
     pub eps_alpha: f64,
@@ -93,7 +93,7 @@ pub struct Geometry {
 /// One tooth pair in mesh.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct PairContact {
-    /// Nominal contact position from T1 [m].
+    /// Nominal contact position from T1 \[m\].
     pub s_t1: f64,
     /// Index of the pinion tooth (0..z_p).
     pub tooth_p: u32,
@@ -106,7 +106,7 @@ pub struct PairContact {
 pub struct Contacts {
     pub n: usize,
     pub pairs: [PairContact; MAX_PAIRS],
-    /// Position within the mesh cycle psi in [0, p_b) [m].
+    /// Position within the mesh cycle psi in [0, p_b) \[m\].
     pub psi: f64,
 }
 
@@ -183,18 +183,18 @@ impl Geometry {
         })
     }
 
-    /// Signed position from the pitch point s = s_t1 - r_bp tan(alpha_w) [m].
+    /// Signed position from the pitch point s = s_t1 - r_bp tan(alpha_w) \[m\].
     #[inline(always)]
     pub fn s_from_t1(&self, s_t1: f64) -> f64 {
         s_t1 - self.s_t1_pitch
     }
 
-    /// Length of each double-contact zone, (eps_alpha - 1) p_b when 1 < eps < 2 [m].
+    /// Length of each double-contact zone, (eps_alpha - 1) p_b when 1 < eps < 2 \[m\].
     pub fn double_zone(&self) -> f64 {
         (self.g_alpha - self.p_b).max(0.0)
     }
 
-    /// The pairs in mesh at pinion angle theta_p [rad]. The newest pair entered
+    /// The pairs in mesh at pinion angle theta_p \[rad\]. The newest pair entered
     /// at the gear tip (s_t1_start) when the roll distance r_bp theta_p passed a
     /// whole number of base pitches; pair j entered j pitches earlier.
     #[inline(always)]
@@ -211,7 +211,7 @@ impl Geometry {
         self.contacts_in(theta_p, cycles, n_cyc, usize::MAX, teeth)
     }
 
-    /// The pairs in mesh at pinion angle theta_p [rad] counted from mesh cycle
+    /// The pairs in mesh at pinion angle theta_p \[rad\] counted from mesh cycle
     /// `n_cyc` (`cycles` as f64): psi = r_bp theta_p - cycles p_b, and at most
     /// `n_max` pairs. With the cycle and count of [`Geometry::contacts_with`]
     /// this is that function; with those of a nearby angle it continues the
@@ -225,7 +225,7 @@ impl Geometry {
         self.contacts_at(psi, n_cyc, n_max, teeth)
     }
 
-    /// The pairs in mesh at the mesh phase `psi` [m] of mesh cycle `n_cyc`
+    /// The pairs in mesh at the mesh phase `psi` \[m\] of mesh cycle `n_cyc`
     /// (see [`Geometry::contacts_in`]): a function of the phase and the
     /// cycle's whole number only, so the tooth indices, and with them a
     /// tooth fault, repeat exactly every z_p cycles on the pinion and every

@@ -64,7 +64,7 @@ pub const RK4_STABILITY_LIMIT: f64 = 2.0 * std::f64::consts::SQRT_2;
 
 impl Model {
     /// RK4's linear stability limit [`RK4_STABILITY_LIMIT`] / omega_max at
-    /// the highest undamped natural frequency of the linearised model [s].
+    /// the highest undamped natural frequency of the linearised model \[s\].
     pub fn rk4_step_limit(&self) -> f64 {
         RK4_STABILITY_LIMIT / (2.0 * std::f64::consts::PI * self.natural_frequencies()[5])
     }
@@ -119,13 +119,13 @@ pub fn rk4_step_of(m: &Model, r: &Realisation, t: f64, y: &State, h: f64, u: &In
 
 /// Time from t to the next instant after t + eps where the right-hand side
 /// is not smooth: the next noise sample, or the next entry (psi = 0) or exit
-/// (psi = g_alpha mod p_b) of a pair at the current roll speed [s].
+/// (psi = g_alpha mod p_b) of a pair at the current roll speed \[s\].
 #[inline(always)]
 fn next_break(m: &Model, t: f64, y: &State, eps: f64) -> f64 {
     next_break_at(m, t, y[TP], y[WP], eps)
 }
 
-/// [`next_break`] from the pinion angle theta_p [rad] and speed omega_p
+/// [`next_break`] from the pinion angle theta_p \[rad\] and speed omega_p
 /// [rad/s], the only components of the state it reads.
 #[inline(always)]
 pub(super) fn next_break_at(m: &Model, t: f64, theta_p: f64, omega_p: f64, eps: f64) -> f64 {
@@ -172,13 +172,13 @@ pub const MAX_STEPS_PER_ADVANCE: u64 = 10_000_000;
 /// The whole dynamic state of a run: plain data, copied to save and restore.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimState {
-    /// Absolute time of the start of the run [s], for reporting only.
+    /// Absolute time of the start of the run \[s\], for reporting only.
     pub t0: f64,
     /// Grid index of `y`: the grid point tau_k = k h.
     pub k: u64,
     /// State at the grid point k h.
     pub y: State,
-    /// Current time since the start tau [s]: k h, or between k h and (k + 1) h.
+    /// Current time since the start tau \[s\]: k h, or between k h and (k + 1) h.
     pub t: f64,
     /// State at `t`.
     pub y_now: State,
@@ -189,13 +189,13 @@ pub struct SimState {
 /// Outputs of one wheel.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct WheelOut {
-    /// Rotation [rad].
+    /// Rotation \[rad\].
     pub theta: f64,
     /// Speed [rad/s].
     pub omega: f64,
     /// Angular acceleration [rad/s^2].
     pub alpha: f64,
-    /// Displacements [m].
+    /// Displacements \[m\].
     pub x: f64,
     pub y: f64,
     /// Velocities [m/s].
@@ -204,7 +204,7 @@ pub struct WheelOut {
     /// Accelerations [m/s^2].
     pub ax: f64,
     pub ay: f64,
-    /// Support forces on the wheel [N].
+    /// Support forces on the wheel \[N\].
     pub fbx: f64,
     pub fby: f64,
 }
@@ -218,7 +218,7 @@ pub struct Outputs {
     pub mesh: MeshState,
     /// Dynamic factor: total normal force over the static one, drive torque / r_bp [-].
     pub kv: f64,
-    /// Mesh frequency z_p omega_p / (2 pi) [Hz].
+    /// Mesh frequency z_p omega_p / (2 pi) \[Hz\].
     pub f_mesh: f64,
 }
 
@@ -276,7 +276,7 @@ fn outputs_with(m: &Model, r: &Realisation, t: f64, y: &State, u: &InputRamp, no
 }
 
 /// Moves the first guess `y` of [`static_equilibrium`] into drive-flank
-/// contact with about the force `p0` [N] where it is out of contact: at light
+/// contact with about the force `p0` \[N\] where it is out of contact: at light
 /// loads the TE (and the mesh damping's response to its rate) exceeds the
 /// static deflection, the guess dte = p0/k_m then opens the mesh, and Newton
 /// finds no gradient there. The DTE grows (theta_g falls) until the mesh
@@ -436,7 +436,7 @@ pub fn static_equilibrium_within(
 
 /// The grid steps up to grid index `k_end`, with a check for divergence
 /// after every [`CHECK_EVERY`] steps but the last ones (the caller checks
-/// the end). Err: the grid time by which the state diverged [s] (the state
+/// the end). Err: the grid time by which the state diverged \[s\] (the state
 /// is then the diverged one; the caller restores).
 #[inline(always)]
 fn grid_steps_body<const GENERAL: bool>(
@@ -501,7 +501,7 @@ fn grid_steps(m: &Model, r: &Realisation, st: &mut SimState, noise: &mut NoiseCa
     crate::with_path!(m, D => grid_steps_in::<D>(m, r, st, noise, k_end))
 }
 
-/// Where an advance to the time since the start `tau` [s] ends on the grid
+/// Where an advance to the time since the start `tau` \[s\] ends on the grid
 /// of step `h`: the last grid index at or before tau (tau within
 /// [`GRID_TOL`] h below a grid point counts as on it), and whether tau is a
 /// grid point (within that tolerance either side).
@@ -526,7 +526,7 @@ pub fn grid_target(tau: f64, h: f64) -> (u64, bool) {
 }
 
 /// Where an advance ends: the grid index `k` of the last grid point at or
-/// before the end, and the end's time since the start `tau` [s], which is
+/// before the end, and the end's time since the start `tau` \[s\], which is
 /// k h when `on_grid`, else after k h and before (k + 1) h.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GridEnd {
@@ -536,14 +536,14 @@ pub struct GridEnd {
 }
 
 impl GridEnd {
-    /// The end of an advance to `tau` [s] on the grid of step `h`: a tau
+    /// The end of an advance to `tau` \[s\] on the grid of step `h`: a tau
     /// within [`GRID_TOL`] h of a grid point is that grid point ([`grid_target`]).
     pub fn snapped(tau: f64, h: f64) -> GridEnd {
         let (k, on_grid) = grid_target(tau, h);
         GridEnd { k, tau: if on_grid { k as f64 * h } else { tau }, on_grid }
     }
 
-    /// The end at `tau` [s] itself, not snapped: after the last grid point
+    /// The end at `tau` \[s\] itself, not snapped: after the last grid point
     /// at or before it (a grid point only if tau is k h exactly).
     pub fn exact(tau: f64, h: f64) -> GridEnd {
         let (mut k, _) = grid_target(tau, h);
@@ -554,7 +554,7 @@ impl GridEnd {
     }
 }
 
-/// Largest wheel-centre displacement of a plausible state [m].
+/// Largest wheel-centre displacement of a plausible state \[m\].
 pub const X_MAX: f64 = 0.1;
 /// Largest wheel-centre velocity [m/s]: X_MAX at OMEGA_MAX.
 pub const V_MAX: f64 = 1e4;
@@ -562,9 +562,9 @@ pub const V_MAX: f64 = 1e4;
 pub const OMEGA_MAX: f64 = 1e5;
 /// Largest twist of the input shaft, its angle less the pinion's in
 /// speed-driven mode, its angle itself in torque-driven mode (where the
-/// shaft is not modelled and its angle stays 0) [rad].
+/// shaft is not modelled and its angle stays 0) \[rad\].
 pub const TWIST_MAX: f64 = 1e6;
-/// Largest overlap of the teeth [m]: 1 mm would take some 1 MN.
+/// Largest overlap of the teeth \[m\]: 1 mm would take some 1 MN.
 pub const OVERLAP_MAX: f64 = 1e-3;
 
 /// The state components of the range check: name (the FMU's output, where
@@ -641,7 +641,7 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// A run of realisation `seed` starting at the absolute time t0 [s] in
+    /// A run of realisation `seed` starting at the absolute time t0 \[s\] in
     /// static equilibrium at the initial speed `init.omega` and pinion angle
     /// 0, with the given inputs. The run's own clock starts at 0.
     pub fn new(model: Arc<Model>, seed: u32, t0: f64, inputs: Inputs) -> Simulation {
@@ -678,12 +678,12 @@ impl Simulation {
         &self.realisation
     }
 
-    /// Time since the start of the run [s].
+    /// Time since the start of the run \[s\].
     pub fn time(&self) -> f64 {
         self.state.t
     }
 
-    /// Absolute time of the start of the run [s].
+    /// Absolute time of the start of the run \[s\].
     pub fn start_time(&self) -> f64 {
         self.state.t0
     }
@@ -726,7 +726,7 @@ impl Simulation {
     }
 
     /// Sets inputs u + du (tau - t_ref) from the time since the start
-    /// `t_ref` [s] on, a time at or before now and not before the current
+    /// `t_ref` \[s\] on, a time at or before now and not before the current
     /// grid point (the FMI 3.0 layer's intermediate inputs, sampled at the
     /// grid points: each grid step sees its own linear piece).
     pub fn set_input_ramp_at(&mut self, t_ref: f64, u: Inputs, du: Inputs) -> Result<(), SimError> {
@@ -746,12 +746,12 @@ impl Simulation {
         self.state.k
     }
 
-    /// Grid steps an advance to the time since the start `tau` [s] takes.
+    /// Grid steps an advance to the time since the start `tau` \[s\] takes.
     pub fn steps_to(&self, tau: f64) -> u64 {
         grid_target(tau, self.model.params.h).0.saturating_sub(self.state.k)
     }
 
-    /// Advances to the time since the start `tau_end` [s] (a time within
+    /// Advances to the time since the start `tau_end` \[s\] (a time within
     /// [`GRID_TOL`] h of a grid point is that grid point). When the state
     /// diverges (see `plausible`; checked every [`CHECK_EVERY`] steps and at
     /// the end) it returns an error and keeps the state it had before the call.
@@ -760,7 +760,7 @@ impl Simulation {
         self.advance_unchecked(tau_end).inspect_err(|_| self.state = saved)
     }
 
-    /// Advances to `tau_end` [s] and writes the outputs there into `out`.
+    /// Advances to `tau_end` \[s\] and writes the outputs there into `out`.
     /// When the state diverges or an output is not finite (a guard: a
     /// plausible state and finite inputs give finite outputs) it returns an
     /// error and keeps the state and `out` as they were.

@@ -14,7 +14,7 @@ use std::f64::consts::PI;
 /// The paper's input torque T_p (Table 1) [N m].
 pub const T_IN_RATED: f64 = 2340.7;
 
-/// The paper's input speed (Table 1) [rpm].
+/// The paper's input speed (Table 1) \[rpm\].
 pub const N_RATED_RPM: f64 = 2000.0;
 
 /// How the pinion is driven.
@@ -93,11 +93,11 @@ pub struct WheelParams {
     pub z: u32,
     /// Profile shift coefficient x [-].
     pub x_shift: f64,
-    /// Mass m [kg].
+    /// Mass m \[kg\].
     pub mass: f64,
     /// Polar mass moment of inertia I [kg m^2].
     pub inertia: f64,
-    /// Hub (bore) radius R_hub used by the fillet-foundation term [m].
+    /// Hub (bore) radius R_hub used by the fillet-foundation term \[m\].
     pub r_hub: f64,
     /// Support stiffness along x (line of centres) k_x [N/m].
     pub k_x: f64,
@@ -112,11 +112,11 @@ pub struct WheelParams {
 /// All parameters of the gear pair's model, in SI units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {
-    /// Module m [m].
+    /// Module m \[m\].
     pub module: f64,
-    /// Standard pressure angle alpha0 [rad].
+    /// Standard pressure angle alpha0 \[rad\].
     pub alpha0: f64,
-    /// Face width b [m].
+    /// Face width b \[m\].
     pub b: f64,
     /// Addendum coefficient h_a* [-] (tip radius r_a = r + m (h_a* + x)).
     pub h_a: f64,
@@ -125,7 +125,7 @@ pub struct Params {
     pub h_f: f64,
     /// Tip radius coefficient of the generating rack rho_fP* [-].
     pub rho_f: f64,
-    /// Young's modulus E [Pa].
+    /// Young's modulus E \[Pa\].
     pub e_mod: f64,
     /// Poisson's ratio nu [-].
     pub nu: f64,
@@ -139,7 +139,7 @@ pub struct Params {
     pub zeta_mesh: f64,
     /// Support damping ratio zeta_b [-]: c = 2 zeta_b sqrt(k m).
     pub zeta_bearing: f64,
-    /// Total backlash along the line of action [m].
+    /// Total backlash along the line of action \[m\].
     pub backlash: f64,
     /// Initial pinion speed omega_p(0) [rad/s].
     pub omega0: f64,
@@ -149,7 +149,7 @@ pub struct Params {
     pub k_shaft: f64,
     /// Torsional damping of the input shaft (speed-driven mode) [N m s/rad].
     pub c_shaft: f64,
-    /// RK4 step h [s].
+    /// RK4 step h \[s\].
     pub h: f64,
     /// Random transmission error switch (the paper's xi_e).
     pub te_random: bool,
@@ -157,23 +157,23 @@ pub struct Params {
     pub friction_random: bool,
     /// Random contact position switch (the paper's xi_s).
     pub contact_random: bool,
-    /// Mean transmission error e_m [m].
+    /// Mean transmission error e_m \[m\].
     pub te_mean: f64,
-    /// Amplitude of the transmission error harmonic E [m].
+    /// Amplitude of the transmission error harmonic E \[m\].
     pub te_amplitude: f64,
-    /// Phase of the transmission error harmonic phi [rad].
+    /// Phase of the transmission error harmonic phi \[rad\].
     pub te_phase: f64,
-    /// Standard deviation of the random transmission error sigma_e [m].
+    /// Standard deviation of the random transmission error sigma_e \[m\].
     pub te_sigma: f64,
-    /// Standard deviation of the per-tooth pitch deviations [m] (0: off).
+    /// Standard deviation of the per-tooth pitch deviations \[m\] (0: off).
     pub pitch_sigma: f64,
     /// Mean friction coefficient mu_0 [-].
     pub mu0: f64,
     /// Standard deviation of the friction coefficient sigma_mu [-].
     pub mu_sigma: f64,
-    /// Standard deviation of the independent contact-position noise [m].
+    /// Standard deviation of the independent contact-position noise \[m\].
     pub contact_sigma: f64,
-    /// Sample interval of every random process [s].
+    /// Sample interval of every random process \[s\].
     pub noise_dt: f64,
     /// Sliding speed below which the friction direction is smoothed [m/s].
     pub v_reg: f64,
@@ -311,10 +311,10 @@ impl ReliefShape {
 /// Tip relief of one wheel.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TipRelief {
-    /// Amount of relief at the tip C_a, along the line of action [m] (0: off).
+    /// Amount of relief at the tip C_a, along the line of action \[m\] (0: off).
     pub c_a: f64,
     /// Length of relief L_Ca along the path of contact, from the end of the
-    /// path at this wheel's tip [m].
+    /// path at this wheel's tip \[m\].
     pub l_a: f64,
     /// Shape of the relief.
     pub shape: ReliefShape,
@@ -333,9 +333,9 @@ pub const NO_TOOTH: i32 = -1;
 pub struct CrackFault {
     /// Index of the cracked tooth, 0..z-1, or [`NO_TOOTH`] [-].
     pub tooth: i32,
-    /// Crack depth q along its path from the root point of the flank [m] (0: no crack).
+    /// Crack depth q along its path from the root point of the flank \[m\] (0: no crack).
     pub q: f64,
-    /// Crack angle nu between the crack path and the tooth centreline [rad].
+    /// Crack angle nu between the crack path and the tooth centreline \[rad\].
     pub nu: f64,
 }
 
@@ -346,9 +346,9 @@ pub struct CrackFault {
 pub struct SpallFault {
     /// Index of the spalled tooth, 0..z-1, or [`NO_TOOTH`] [-].
     pub tooth: i32,
-    /// Roll length of the spall's start, towards the root [m].
+    /// Roll length of the spall's start, towards the root \[m\].
     pub l_start: f64,
-    /// Extent of the spall in roll length, towards the tip [m].
+    /// Extent of the spall in roll length, towards the tip \[m\].
     pub l_len: f64,
     /// Share of the face width lost over the spall [-].
     pub share: f64,
@@ -359,7 +359,7 @@ pub struct SpallFault {
 pub struct ChipFault {
     /// Index of the chipped tooth, 0..z-1, or [`NO_TOOTH`] [-].
     pub tooth: i32,
-    /// Height lost at the tip, radially [m].
+    /// Height lost at the tip, radially \[m\].
     pub h: f64,
 }
 

@@ -39,9 +39,9 @@ pub use super::params::{ReliefShape, TipRelief};
 /// One wheel's relief on the line of action, ready for the right-hand side.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Side {
-    /// C_a [m].
+    /// C_a \[m\].
     c_a: f64,
-    /// Start of relief as a position from T1 [m].
+    /// Start of relief as a position from T1 \[m\].
     s_t1_start: f64,
     /// Direction into the relieved zone over its length, +-1 / L_Ca [1/m].
     dir_over_l: f64,
@@ -65,7 +65,7 @@ impl Side {
         })
     }
 
-    /// C(s_t1) [m] and dC/ds_t1 [-].
+    /// C(s_t1) \[m\] and dC/ds_t1 [-].
     #[inline(always)]
     fn at(&self, s_t1: f64) -> (f64, f64) {
         let x = (s_t1 - self.s_t1_start) * self.dir_over_l;
@@ -99,7 +99,7 @@ impl Profile {
         Ok(Profile { on: pinion.c_a > 0.0 || gear.c_a > 0.0, pinion, gear })
     }
 
-    /// Separation C(s_t1) [m] of a pair in contact at `s_t1` from T1 and its
+    /// Separation C(s_t1) \[m\] of a pair in contact at `s_t1` from T1 and its
     /// slope dC/ds_t1 [-].
     #[inline(always)]
     pub fn separation(&self, s_t1: f64) -> (f64, f64) {
@@ -112,19 +112,19 @@ impl Profile {
 /// Loaded static transmission error at one pinion position.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct StaticPoint {
-    /// Position within the mesh cycle psi in [0, p_b) [m].
+    /// Position within the mesh cycle psi in [0, p_b) \[m\].
     pub psi: f64,
     /// Static transmission error: the rigid-body approach along the line of
     /// action r_bp theta_p - r_bg theta_g (tooth deflection plus separation
-    /// of the loaded pairs) [m].
+    /// of the loaded pairs) \[m\].
     pub te: f64,
     /// Pairs in the geometric contact zone.
     pub n_pairs: usize,
     /// Pairs that carry load.
     pub n_loaded: usize,
-    /// Contact position of each pair from the pitch point [m] (n_pairs valid).
+    /// Contact position of each pair from the pitch point \[m\] (n_pairs valid).
     pub s: [f64; MAX_PAIRS],
-    /// Normal load of each pair [N] (n_pairs valid).
+    /// Normal load of each pair \[N\] (n_pairs valid).
     pub load: [f64; MAX_PAIRS],
     /// Stiffness of each pair [N/m] (n_pairs valid).
     pub k: [f64; MAX_PAIRS],
@@ -135,20 +135,20 @@ pub struct StaticPoint {
 pub struct StaticTe {
     /// Drive torque on the pinion [N m].
     pub t_in: f64,
-    /// Total normal load W = T_in / r_bp [N].
+    /// Total normal load W = T_in / r_bp \[N\].
     pub w: f64,
     /// One point per pinion position, psi = (i + 1/2) p_b / n.
     pub points: Vec<StaticPoint>,
 }
 
 impl StaticTe {
-    /// Peak-to-peak of the static TE over the cycle [m].
+    /// Peak-to-peak of the static TE over the cycle \[m\].
     pub fn peak_to_peak(&self) -> f64 {
         let (lo, hi) = self.points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), q| (lo.min(q.te), hi.max(q.te)));
         hi - lo
     }
 
-    /// Mean static TE over the cycle [m].
+    /// Mean static TE over the cycle \[m\].
     pub fn mean(&self) -> f64 {
         self.points.iter().map(|q| q.te).sum::<f64>() / self.points.len() as f64
     }
@@ -159,7 +159,7 @@ impl StaticTe {
         self.points.iter().map(|q| q.n_loaded as f64).sum::<f64>() / self.points.len() as f64
     }
 
-    /// Largest load on one pair over the cycle [N].
+    /// Largest load on one pair over the cycle \[N\].
     pub fn max_pair_load(&self) -> f64 {
         self.points.iter().flat_map(|q| q.load[..q.n_pairs].iter().copied()).fold(0.0, f64::max)
     }
@@ -174,8 +174,8 @@ pub enum StaticTeError {
     Points(usize),
 }
 
-/// Approach delta [m] of a mesh whose pairs have stiffness `k` [N/m] and
-/// separation `c` [m] under the normal load `w` [N] >= 0:
+/// Approach delta \[m\] of a mesh whose pairs have stiffness `k` [N/m] and
+/// separation `c` \[m\] under the normal load `w` \[N\] >= 0:
 /// sum_i k_i max(0, delta - c_i) = w. The loaded set is the pairs with the
 /// smallest separations; with m of them loaded,
 /// delta = (w + sum_{i<m} k_i c_i) / sum_{i<m} k_i, the first m for which

@@ -78,7 +78,7 @@ fn gauss_legendre<const N: usize>() -> ([f64; N], [f64; N]) {
     (x, w)
 }
 
-/// Compliances of one tooth loaded at load angle alpha_1 [rad], each in m/N.
+/// Compliances of one tooth loaded at load angle alpha_1 \[rad\], each in m/N.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ToothCompliance {
     /// Bending 1/k_b.
@@ -110,8 +110,8 @@ fn sainsot_coef(c: &[f64; 6], h_f: f64, theta_f: f64) -> f64 {
     c[0] / (theta_f * theta_f) + c[1] * h_f * h_f + c[2] * h_f / theta_f + c[3] / theta_f + c[4] * h_f + c[5]
 }
 
-/// Compliances of tooth `w` at load angle `alpha1` [rad] (potential energy method).
-/// `e` Young's modulus [Pa], `nu` Poisson's ratio, `b` face width [m], `r_hub` bore radius [m].
+/// Compliances of tooth `w` at load angle `alpha1` \[rad\] (potential energy method).
+/// `e` Young's modulus \[Pa\], `nu` Poisson's ratio, `b` face width \[m\], `r_hub` bore radius \[m\].
 pub fn tooth_compliance(q: &Quadrature, w: &Wheel, alpha1: f64, e: f64, nu: f64, b: f64, r_hub: f64) -> ToothCompliance {
     let (xg, wg) = (&q.x, &q.w);
     let a2 = w.alpha2;
@@ -147,7 +147,7 @@ pub fn tooth_compliance(q: &Quadrature, w: &Wheel, alpha1: f64, e: f64, nu: f64,
 /// Chen & Shao (2011, Mech. Mach. Theory 46:1097): the bending, shear and
 /// axial compliances [m/N] of the straight segment from the base to the root
 /// circle (half height r_b sin(alpha_2)) of tooth `w`, loaded at `alpha1`
-/// [rad]; only for r_f < r_b.
+/// \[rad\]; only for r_f < r_b.
 pub(super) fn root_segment_compliance(w: &Wheel, alpha1: f64, e: f64, nu: f64, b: f64) -> [f64; 3] {
     let a2 = w.alpha2;
     let (c1, s1) = (cos(alpha1), sin(alpha1));
@@ -162,7 +162,7 @@ pub(super) fn root_segment_compliance(w: &Wheel, alpha1: f64, e: f64, nu: f64, b
 }
 
 /// Sainsot, Velex & Duverger (2004): the fillet-foundation compliance 1/k_f
-/// [m/N] of tooth `w` loaded at `alpha1` [rad].
+/// [m/N] of tooth `w` loaded at `alpha1` \[rad\].
 pub(super) fn fillet_compliance(w: &Wheel, alpha1: f64, e: f64, b: f64, r_hub: f64) -> f64 {
     let c1 = cos(alpha1);
     let h_f = w.r_f / r_hub;
@@ -179,7 +179,7 @@ pub fn hertz_compliance(e: f64, nu: f64, b: f64) -> f64 {
 }
 
 /// Single-pair stiffness by the potential energy method at the contact
-/// position `s_t1` from T1 [m] -> [N/m].
+/// position `s_t1` from T1 \[m\] -> [N/m].
 pub fn pe_pair_stiffness(q: &Quadrature, g: &Geometry, p: &Params, s_t1: f64) -> f64 {
     // Load angles (the gear's runs the other way along the line of action).
     let a1p = s_t1 / g.pinion.r_b - g.pinion.alpha2;
@@ -275,7 +275,7 @@ impl PairTable {
         PairTable { s0, ds, inv_ds: 1.0 / ds, k }
     }
 
-    /// k_i at contact position `s_t1` from T1 [m] -> [N/m] (linear interpolation).
+    /// k_i at contact position `s_t1` from T1 \[m\] -> [N/m] (linear interpolation).
     #[inline(always)]
     pub fn at(&self, s_t1: f64) -> f64 {
         let x = (s_t1 - self.s0) * self.inv_ds;
@@ -287,7 +287,7 @@ impl PairTable {
         self.k[i] + f * (self.k[i + 1] - self.k[i])
     }
 
-    /// k_i at `s_t1` [m] -> [N/m], holding the end values beyond the path of
+    /// k_i at `s_t1` \[m\] -> [N/m], holding the end values beyond the path of
     /// contact: for a step that keeps the pairs in mesh fixed (see
     /// [`crate::core::dynamics::Frame`]), whose stages may overshoot an end
     /// of the path by a rounding-sized amount.
@@ -299,7 +299,7 @@ impl PairTable {
         self.k[i] + f * (self.k[i + 1] - self.k[i])
     }
 
-    /// Table step [m].
+    /// Table step \[m\].
     pub fn ds(&self) -> f64 {
         self.ds
     }
@@ -311,7 +311,7 @@ impl PairTable {
 }
 
 /// Mesh stiffness sum_i k_i over the pairs in contact at position psi within
-/// the mesh cycle [m] -> [N/m].
+/// the mesh cycle \[m\] -> [N/m].
 pub fn mesh_stiffness_at(g: &Geometry, tab: &PairTable, psi: f64) -> f64 {
     let c = g.contacts(psi / g.pinion.r_b);
     c.pairs[..c.n].iter().map(|pc| tab.at(pc.s_t1)).sum()

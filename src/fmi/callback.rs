@@ -28,7 +28,7 @@ pub struct Cs3 {
 /// What one call of the callback offers the host (Intermediate Update Mode).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ium {
-    /// intermediateUpdateTime [s].
+    /// intermediateUpdateTime \[s\].
     pub time: f64,
     pub set_requested: bool,
     pub get_allowed: bool,

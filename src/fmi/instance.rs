@@ -26,21 +26,21 @@ use std::ffi::c_void;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-/// The tolerance of communication points [s]: [`GRID_TOL`] of the step
+/// The tolerance of communication points \[s\]: [`GRID_TOL`] of the step
 /// solver.h, whatever the time. A point within it of the FMU's time is that
 /// time, and a step's end within it of a grid point is that grid point.
 pub fn time_tol(params: &Params) -> f64 {
     GRID_TOL * params.h
 }
 
-/// The spacing of doubles at `t` [s]: ulp(|t|).
+/// The spacing of doubles at `t` \[s\]: ulp(|t|).
 fn spacing(t: f64) -> f64 {
     let a = t.abs();
     f64::from_bits(a.to_bits() + 1) - a
 }
 
-/// Checks that times around `t` [s] can be told apart to the tolerance
-/// `tol` [s] in double precision (for times below some 2e8 s at the default
+/// Checks that times around `t` \[s\] can be told apart to the tolerance
+/// `tol` \[s\] in double precision (for times below some 2e8 s at the default
 /// step).
 fn resolvable(what: &'static str, t: f64, tol: f64) -> Result<(), FmiError> {
     if !t.is_finite() {
@@ -184,7 +184,7 @@ impl Instance {
         self.s.state = s;
     }
 
-    /// The FMU's time [s]: the start time plus the run's time since the start.
+    /// The FMU's time \[s\]: the start time plus the run's time since the start.
     pub(crate) fn time(&self) -> f64 {
         match &self.run {
             Run::Ready { sim, .. } => sim.start_time() + sim.time(),

@@ -47,7 +47,7 @@ struct Plan {
     cb: Callback,
     early_return_allowed: bool,
     sample_inputs: bool,
-    /// Absolute start time of the run [s] and the grid step solver.h [s].
+    /// Absolute start time of the run \[s\] and the grid step solver.h \[s\].
     t0: f64,
     h: f64,
 }
@@ -109,7 +109,7 @@ fn steps(r: &mut Reentrant, p: &Plan, planned: GridEnd) -> Result<GridEnd, FmiEr
 }
 
 /// The call after an internal step: the host may read the outputs of
-/// `t` [s] and, if `can`, request an early return (its time returned).
+/// `t` \[s\] and, if `can`, request an early return (its time returned).
 fn step_finished(r: &mut Reentrant, p: &Plan, t: f64, can: bool) -> Result<Option<f64>, FmiError> {
     let target = r.with(|i| i.current_inputs());
     let ium = Ium { time: t, set_requested: false, get_allowed: true, target };
@@ -118,7 +118,7 @@ fn step_finished(r: &mut Reentrant, p: &Plan, t: f64, can: bool) -> Result<Optio
 }
 
 /// The call before the internal step from grid index `k_from` to the time
-/// since the start `t_to` [s]: the host sets the inputs at `t_to`, and the
+/// since the start `t_to` \[s\]: the host sets the inputs at `t_to`, and the
 /// step takes them linear between their values at the grid point and there.
 fn sample_inputs(r: &mut Reentrant, p: &Plan, k_from: u64, t_to: f64) -> Result<(), FmiError> {
     let target = r.with(|i| i.ready().map(|(sim, _)| sim.inputs().at(t_to)))?;

@@ -16,13 +16,13 @@ use gearpair::core::{Key, Model, Params, T_IN_RATED};
 /// and tau = 50 ms holds the mean speed and leaves every mode above 300 Hz alone.
 pub const STUDY_LOAD_C: f64 = 3.0;
 
-/// Steps the step study tries by default [s]: from 1 us to the paper's 0.15 ms.
+/// Steps the step study tries by default \[s\]: from 1 us to the paper's 0.15 ms.
 pub const DEFAULT_STEPS: [f64; 9] = [1e-6, 2e-6, 5e-6, 1e-5, 2e-5, 4e-5, 6e-5, 1e-4, PAPER_STEP];
 
-/// The paper's RK4 step (section 4) [s].
+/// The paper's RK4 step (section 4) \[s\].
 pub const PAPER_STEP: f64 = 0.15e-3;
 
-/// Time history kept for the figures [s].
+/// Time history kept for the figures \[s\].
 pub const SNIPPET: f64 = 0.03;
 
 /// The output folder of `gearpair study` and of the main job.
@@ -121,15 +121,15 @@ pub struct RunSettings {
     pub t_in: f64,
     /// Load torque on the gear [N m]; None: from case B's dynamic balance.
     pub t_load: Option<f64>,
-    /// Start-up transient left out [s]; None: [`auto_discard`].
+    /// Start-up transient left out \[s\]; None: [`auto_discard`].
     pub t_discard: Option<f64>,
-    /// Length of the record kept after the transient [s].
+    /// Length of the record kept after the transient \[s\].
     pub t_record: f64,
-    /// Output interval [s].
+    /// Output interval \[s\].
     pub dt_sample: f64,
-    /// Welch segment length [samples], a power of two (shortened for a short record).
+    /// Welch segment length \[samples\], a power of two (shortened for a short record).
     pub nperseg: usize,
-    /// Length of the time history kept for the figures [s].
+    /// Length of the time history kept for the figures \[s\].
     pub t_snippet: f64,
 }
 

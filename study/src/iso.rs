@@ -65,11 +65,11 @@ pub struct IsoResonance {
     pub m_star_gear: f64,
     /// Reduced mass m_red = m1* m2* / (m1* + m2*) [kg/mm] (Formula (7)).
     pub m_red: f64,
-    /// Resonance speed of ISO's wheel 1, n_E1 = 30000 / (pi z_1) sqrt(c_gamma_alpha / m_red) [rpm] (Formula (6)).
+    /// Resonance speed of ISO's wheel 1, n_E1 = 30000 / (pi z_1) sqrt(c_gamma_alpha / m_red) \[rpm\] (Formula (6)).
     pub n_e1_wheel1: f64,
-    /// The same resonance as the speed of our pinion (driving wheel), n_E1 z_1 / z_p [rpm].
+    /// The same resonance as the speed of our pinion (driving wheel), n_E1 z_1 / z_p \[rpm\].
     pub n_e1: f64,
-    /// Its mesh frequency z_1 n_E1 / 60 [Hz].
+    /// Its mesh frequency z_1 n_E1 / 60 \[Hz\].
     pub f_e1: f64,
     /// Specific load F_t K_A K_gamma / b with K_A = K_gamma = 1 [N/mm];
     /// F_t = T_in / r_p, the tangential load at the reference circle.
@@ -140,7 +140,7 @@ impl IsoResonance {
         }
     }
 
-    /// The four ranges as pinion-speed intervals [rpm], clipped to [lo, hi].
+    /// The four ranges as pinion-speed intervals \[rpm\], clipped to [lo, hi].
     pub fn range_bands(&self, lo: f64, hi: f64) -> [(Range, f64, f64); 4] {
         let n = self.n_e1;
         let clip = |a: f64, b: f64| (a.clamp(lo, hi), b.clamp(lo, hi));
@@ -185,11 +185,11 @@ impl CvFactors {
 /// The deviations K_v of method B takes (ISO 6336-1:2019, 6.5.4), in um.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Deviations {
-    /// Effective base pitch deviation f_pb,eff = f_pb - y_p [um] (Formula (18)).
+    /// Effective base pitch deviation f_pb,eff = f_pb - y_p \[um\] (Formula (18)).
     pub f_pb_eff: f64,
-    /// Effective profile form deviation f_falpha,eff = f_falpha - y_f [um] (Formula (19)).
+    /// Effective profile form deviation f_falpha,eff = f_falpha - y_f \[um\] (Formula (19)).
     pub f_falpha_eff: f64,
-    /// Tip relief C_a (or C_ay from running-in) [um] of Formula (17): the
+    /// Tip relief C_a (or C_ay from running-in) \[um\] of Formula (17): the
     /// larger of the two wheels' design amounts ([`Deviations::tip_relief`]).
     pub c_a: f64,
 }
@@ -207,7 +207,7 @@ impl Deviations {
         Deviations { f_pb_eff: 2.0 * p.pitch_sigma * 1e6, f_falpha_eff: 2.0 * p.te_amplitude * 1e6, c_a: Deviations::tip_relief(p) * 1e6 }
     }
 
-    /// C_a of ISO 6336-1:2019, Formula (17) [m]: the design amount of tip
+    /// C_a of ISO 6336-1:2019, Formula (17) \[m\]: the design amount of tip
     /// relief, which where pinion and wheel differ is the larger of the two
     /// (the key to Formula (17), 6.5.4; C_ay of running-in stands in only when
     /// no relief is specified, and the model has no running-in). ISO measures

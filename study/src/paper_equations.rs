@@ -23,18 +23,18 @@ use std::sync::Arc;
 /// w h <= 2 sqrt(2) (Hairer & Wanner, Solving ODEs II, section IV.2).
 pub const RK4_IMAGINARY_LIMIT: f64 = 2.0 * std::f64::consts::SQRT_2;
 
-/// The paper's step [s] (section 4).
+/// The paper's step \[s\] (section 4).
 pub const PAPER_STEP: f64 = 0.15e-3;
 
 /// The pair as the printed equations see it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PaperPair {
-    /// Working pressure angle alpha_w [rad].
+    /// Working pressure angle alpha_w \[rad\].
     pub alpha: f64,
-    /// Base radii r_bp, r_bg [m].
+    /// Base radii r_bp, r_bg \[m\].
     pub r_bp: f64,
     pub r_bg: f64,
-    /// Masses [kg] and inertias [kg m^2].
+    /// Masses \[kg\] and inertias [kg m^2].
     pub m_p: f64,
     pub m_g: f64,
     pub i_p: f64,
@@ -48,10 +48,10 @@ pub struct PaperPair {
     pub mu0: f64,
     /// Drive torque T_p [N m].
     pub t_p: f64,
-    /// Standard deviation [m] and sample interval [s] of the random contact position xi_s.
+    /// Standard deviation \[m\] and sample interval \[s\] of the random contact position xi_s.
     pub sigma_s: f64,
     pub noise_dt: f64,
-    /// Contact positions s at the start and the end of the path of contact [m].
+    /// Contact positions s at the start and the end of the path of contact \[m\].
     pub s_path: (f64, f64),
 }
 
@@ -80,38 +80,38 @@ impl PaperPair {
         }
     }
 
-    /// The radii of curvature R_p(s) = r_bp tan(a) + s and R_g(s) = r_bg tan(a) - s [m]
+    /// The radii of curvature R_p(s) = r_bp tan(a) + s and R_g(s) = r_bg tan(a) - s \[m\]
     /// (the paper, section 3.2), s from the pitch point towards the pinion's tip.
     pub fn radii(&self, s: f64) -> (f64, f64) {
         let t = self.alpha.tan();
         (self.r_bp * t + s, self.r_bg * t - s)
     }
 
-    /// The printed delta [m] at coordinates `q`, contact position `s` [m] and TE `e` [m].
+    /// The printed delta \[m\] at coordinates `q`, contact position `s` \[m\] and TE `e` \[m\].
     pub fn delta_printed(&self, q: &[f64; 6], s: f64, e: f64) -> f64 {
         let (sa, ca) = self.alpha.sin_cos();
         let (r_p, r_g) = self.radii(s);
         sa * (q[0] - q[3]) + ca * (q[1] - q[4]) + r_p * q[2] - r_g * q[5] + e
     }
 
-    /// The model's delta [m]: the same with the base radii as the angles' levers.
+    /// The model's delta \[m\]: the same with the base radii as the angles' levers.
     pub fn delta_base(&self, q: &[f64; 6], e: f64) -> f64 {
         let (sa, ca) = self.alpha.sin_cos();
         sa * (q[0] - q[3]) + ca * (q[1] - q[4]) + self.r_bp * q[2] - self.r_bg * q[5] + e
     }
 
-    /// The rigid rotation of the pair by `phi` [rad] of the pinion:
+    /// The rigid rotation of the pair by `phi` \[rad\] of the pinion:
     /// theta_g = phi r_bp / r_bg, no translation.
     pub fn rigid_rotation(&self, phi: f64) -> [f64; 6] {
         [0.0, 0.0, phi, 0.0, 0.0, phi * self.r_bp / self.r_bg]
     }
 
-    /// The static mesh force of the printed torque balance R_p k delta = T_p at `s` [N].
+    /// The static mesh force of the printed torque balance R_p k delta = T_p at `s` \[N\].
     pub fn static_force_printed(&self, s: f64) -> f64 {
         self.t_p / self.radii(s).0
     }
 
-    /// The static mesh force through the base radius, T_p / r_bp [N].
+    /// The static mesh force through the base radius, T_p / r_bp \[N\].
     pub fn static_force_base(&self) -> f64 {
         self.t_p / self.r_bp
     }
@@ -131,7 +131,7 @@ impl PaperPair {
         self.t_p * (self.r_bp + self.r_bg) / (self.r_bp * self.r_bg * self.alpha.tan() * self.j_eq())
     }
 
-    /// The rigid rotation's speed [rad/s] after `t` [s] driven by the paper's
+    /// The rigid rotation's speed [rad/s] after `t` \[s\] driven by the paper's
     /// xi_s of the random seed `seed` (the model's contact-position process: Gaussian samples
     /// every noise.dt, linear in between, integrated exactly).
     pub fn rigid_speed(&self, seed: u32, t: f64) -> f64 {
@@ -149,7 +149,7 @@ impl PaperPair {
     }
 
     /// The printed equations' stiffness matrix with mesh stiffness `k` [N/m]
-    /// at `s` [m] with friction coefficient `mu` (its sign the sliding
+    /// at `s` \[m\] with friction coefficient `mu` (its sign the sliding
     /// direction's): K = diag(supports) + k u v^T, v the gradient of the
     /// printed delta, u = v with the friction folded in ((1 - mu) in x,
     /// (1 + mu) in y).
@@ -180,7 +180,7 @@ impl PaperPair {
     }
 
     /// The mesh stiffness [N/m] and the contact position nearest the pitch
-    /// point s [m] of the model `m` at the pinion's rigid rotation `theta_p` [rad]:
+    /// point s \[m\] of the model `m` at the pinion's rigid rotation `theta_p` \[rad\]:
     /// the printed equations' one delta, k_m(t) and s_mu(t).
     pub fn mesh_at(m: &Model, theta_p: f64) -> (f64, f64) {
         let c = m.geo.contacts(theta_p);
@@ -190,11 +190,11 @@ impl PaperPair {
         (k, if s.is_finite() { s } else { 0.0 })
     }
 
-    /// Largest amplitude over `t_end` [s] of the undamped printed equations,
+    /// Largest amplitude over `t_end` \[s\] of the undamped printed equations,
     /// unforced, with k_m(t) and s_mu(t) of `m` ([`PaperPair::mesh_at`]) along
     /// the rigid rotation at `omega` [rad/s] and friction mu_0 as printed (no
     /// reversal: F_f = mu k delta with mu > 0), integrated by RK4 with step
-    /// `h` [s] from a 1 um displacement of y_p, relative to that displacement.
+    /// `h` \[s\] from a 1 um displacement of y_p, relative to that displacement.
     pub fn free_growth(&self, m: &Model, omega: f64, h: f64, t_end: f64, mu: f64, moving_s: bool) -> f64 {
         let mass = self.mass();
         let f = |t: f64, y: &SVector<f64, 12>| {
@@ -233,8 +233,8 @@ pub fn rk4_gain(omega_h: f64) -> f64 {
     (re * re + im * im).sqrt()
 }
 
-/// The standard deviation of pinion.ay over the first `windows` [s] of one
-/// run of `p` (after `t_discard` [s]), sampled every `dt` [s], mean over
+/// The standard deviation of pinion.ay over the first `windows` \[s\] of one
+/// run of `p` (after `t_discard` \[s\]), sampled every `dt` \[s\], mean over
 /// `seeds`: with no damping it grows with the record length.
 pub fn sigma_by_record_length(
     p: &Params,
@@ -264,10 +264,10 @@ pub fn sigma_by_record_length(
     Ok(out)
 }
 
-/// Length of the free-vibration runs [s].
+/// Length of the free-vibration runs \[s\].
 pub const FREE_RUN: f64 = 1.0;
 
-/// Record lengths of the undamped run [s].
+/// Record lengths of the undamped run \[s\].
 pub const RECORD_LENGTHS: [f64; 4] = [0.25, 0.5, 1.0, 2.0];
 
 /// Realisations of the random-walk and record-length figures.
@@ -372,7 +372,7 @@ pub fn summary(p: &Params, t_in: f64) -> Result<String, StudyError> {
     Ok(w)
 }
 
-/// Steps of the free-vibration runs [s]: the paper's, and two that resolve the mesh mode.
+/// Steps of the free-vibration runs \[s\]: the paper's, and two that resolve the mesh mode.
 pub const FREE_STEPS: [f64; 3] = [PAPER_STEP, 1e-5, 5e-6];
 
 fn list_ms(h: &[f64]) -> String {

@@ -51,7 +51,7 @@ impl Span {
     }
 }
 
-/// `seconds` of the setting `name` integrated at solver.h = `h` [s] as
+/// `seconds` of the setting `name` integrated at solver.h = `h` \[s\] as
 /// `span` says, refused when that takes more steps than the span allows.
 pub fn grid_steps(name: &'static str, seconds: f64, h: f64, span: Span) -> Result<(), SettingsError> {
     if seconds / h <= span.max_steps() as f64 {
@@ -61,8 +61,8 @@ pub fn grid_steps(name: &'static str, seconds: f64, h: f64, span: Span) -> Resul
     }
 }
 
-/// A run of `duration` [s] sampled every `interval` [s] (each with its
-/// name) at solver.h = `h` [s], the settings named as `naming` says: both positive and finite, the
+/// A run of `duration` \[s\] sampled every `interval` \[s\] (each with its
+/// name) at solver.h = `h` \[s\], the settings named as `naming` says: both positive and finite, the
 /// run and each interval within the steps allowed, and the samples within
 /// [`MAX_SAMPLES`].
 pub fn run_length(duration: (Name, f64), interval: (Name, f64), h: f64, naming: Naming) -> Result<(), SettingsError> {

@@ -53,7 +53,7 @@ pub fn fft(re: &mut [f64], im: &mut [f64]) {
 /// A one-sided power spectral density on the frequencies k df, k = 0..=N/2.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Psd {
-    /// Frequency resolution df = fs / N [Hz].
+    /// Frequency resolution df = fs / N \[Hz\].
     pub df: f64,
     /// Density, signal unit squared per Hz (for accelerations (m/s^2)^2/Hz).
     pub density: Vec<f64>,
@@ -62,7 +62,7 @@ pub struct Psd {
 }
 
 impl Psd {
-    /// Frequency of bin k [Hz].
+    /// Frequency of bin k \[Hz\].
     pub fn freq(&self, k: usize) -> f64 {
         k as f64 * self.df
     }
@@ -75,7 +75,7 @@ impl Psd {
         lo..=hi
     }
 
-    /// The largest density in [f_lo, f_hi]: (frequency [Hz], density).
+    /// The largest density in [f_lo, f_hi]: (frequency \[Hz\], density).
     pub fn peak(&self, f_lo: f64, f_hi: f64) -> (f64, f64) {
         let mut best = (f64::NAN, f64::NEG_INFINITY);
         for k in self.bins(f_lo, f_hi) {
@@ -118,7 +118,7 @@ impl Psd {
 /// Hann window w_n = 0.5 - 0.5 cos(2 pi n / N), densities
 /// |X_k|^2 / (fs sum w_n^2) averaged over segments, doubled on 0 < k < N/2
 /// (one-sided). So the sum of the density times df equals the variance of a
-/// stationary signal. `fs` is the sample rate [Hz]. Returns None when the
+/// stationary signal. `fs` is the sample rate \[Hz\]. Returns None when the
 /// signal is shorter than one segment.
 pub fn welch(x: &[f64], fs: f64, nperseg: usize) -> Option<Psd> {
     assert!(nperseg.is_power_of_two() && nperseg >= 8, "welch: nperseg {nperseg} must be a power of two >= 8");

@@ -179,7 +179,7 @@ impl Schedule {
     }
 }
 
-/// The output grid of a run of `duration` sampled every `interval` [s]:
+/// The output grid of a run of `duration` sampled every `interval` \[s\]:
 /// the whole intervals n within the duration (a duration within 1e-9
 /// intervals of a multiple is that multiple), and whether a last row at
 /// `duration` itself follows row n (a duration that is no multiple).
@@ -210,7 +210,7 @@ pub struct Rows {
 
 impl Rows {
     /// The run of realisation `seed` of `model` with the inputs of
-    /// `schedule`, `duration` [s] sampled every `interval` [s] (both
+    /// `schedule`, `duration` \[s\] sampled every `interval` \[s\] (both
     /// positive and finite: the callers check them with their own names).
     pub fn new(model: Arc<Model>, seed: u32, schedule: Schedule, duration: f64, interval: f64) -> Result<Rows, SimError> {
         let (u, du) = schedule.at(0.0);

@@ -20,11 +20,11 @@ pub use crate::config::{DEFAULT_STEPS, PAPER_STEP};
 /// Each step h is compared with a run with h / REF_FACTOR.
 pub const REF_FACTOR: f64 = 8.0;
 
-/// The window a study report's step study compares [s].
+/// The window a study report's step study compares \[s\].
 pub const STUDY_WINDOW: f64 = 0.1;
 
 /// A displacement of 1 mm along the line of action is a blow-up for any
-/// gear pair this model handles [m].
+/// gear pair this model handles \[m\].
 pub const BLOW_UP: f64 = 1e-3;
 
 /// Bisection steps between the largest stable and the first diverging step.
@@ -33,15 +33,15 @@ const BISECTIONS: usize = 10;
 /// Settings of a step-size study.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepSpec {
-    /// Steps to try [s].
+    /// Steps to try \[s\].
     pub steps: Vec<f64>,
     /// Drive torque [N m].
     pub t_in: f64,
-    /// Transient left out [s].
+    /// Transient left out \[s\].
     pub t_discard: f64,
-    /// Window compared [s].
+    /// Window compared \[s\].
     pub t_window: f64,
-    /// Sample interval of the comparison [s].
+    /// Sample interval of the comparison \[s\].
     pub dt_sample: f64,
     /// The reference runs with h / ref_factor ([`REF_FACTOR`] by default).
     pub ref_factor: f64,
@@ -68,15 +68,15 @@ impl StepSpec {
 /// One step size's result.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepRow {
-    /// Step [s].
+    /// Step \[s\].
     pub h: f64,
-    /// The run with h diverged (non-finite state or a blow-up) at this time [s].
+    /// The run with h diverged (non-finite state or a blow-up) at this time \[s\].
     pub diverged: Option<f64>,
-    /// RMS of dte(h) - dte(h/8) over the window [m] (NaN when either diverged).
+    /// RMS of dte(h) - dte(h/8) over the window \[m\] (NaN when either diverged).
     pub rms_error: f64,
     /// rms_error divided by the RMS of the DTE fluctuation of the reference [-].
     pub rel_error: f64,
-    /// Wall time of the run with h [s].
+    /// Wall time of the run with h \[s\].
     pub wall: f64,
 }
 
@@ -87,19 +87,19 @@ pub struct StepStudy {
     /// The random sources as run (te, friction, contact).
     pub switches: (bool, bool, bool),
     pub rows: Vec<StepRow>,
-    /// RMS of the DTE fluctuation of the finest reference [m].
+    /// RMS of the DTE fluctuation of the finest reference \[m\].
     pub dte_rms: f64,
-    /// Largest step of the list that does not diverge (all smaller ones too) [s].
+    /// Largest step of the list that does not diverge (all smaller ones too) \[s\].
     pub largest_stable_listed: Option<f64>,
     /// Stability limit found by bisection between that step and the next one
-    /// that diverges: (stable, diverged) [s].
+    /// that diverges: (stable, diverged) \[s\].
     pub limit_bracket: Option<(f64, f64)>,
-    /// RK4's linear limit 2 sqrt(2) / omega_max from the highest undamped natural frequency [s].
+    /// RK4's linear limit 2 sqrt(2) / omega_max from the highest undamped natural frequency \[s\].
     pub rk4_linear_limit: f64,
 }
 
 /// How a run of the step study ended: the DTE on the sample grid over the
-/// window, or the time by which it diverged [s].
+/// window, or the time by which it diverged \[s\].
 type Record = Result<Vec<f64>, f64>;
 
 /// The DTE record of a run with step `h`. A run whose DTE leaves

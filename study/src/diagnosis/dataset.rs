@@ -92,9 +92,9 @@ pub struct RecordSettings {
     pub revolutions: usize,
     /// Samples per pinion revolution of the time-synchronous average.
     pub per_revolution: usize,
-    /// Output interval [s].
+    /// Output interval \[s\].
     pub interval: f64,
-    /// Start-up transient left out [s]; None: [`auto_discard`].
+    /// Start-up transient left out \[s\]; None: [`auto_discard`].
     pub discard: Option<f64>,
     /// The signals kept.
     pub channels: Vec<Channel>,
@@ -109,7 +109,7 @@ pub struct Cell {
     pub params: ParamSet,
     pub fault: Key,
     pub size: f64,
-    /// Pinion speed [rpm].
+    /// Pinion speed \[rpm\].
     pub speed: f64,
     /// Drive torque [N m].
     pub t_in: f64,
@@ -157,7 +157,7 @@ impl RecordSettings {
     }
 }
 
-/// The speed [rpm] of `omega` [rad/s] with the fewest decimals (up to 12)
+/// The speed \[rpm\] of `omega` [rad/s] with the fewest decimals (up to 12)
 /// that [`rad_per_s`] turns back into `omega` exactly (2000, not
 /// 1999.9999999999998, for the default init.omega), so the label given
 /// back as a speed runs the same records; else the plain quotient.
@@ -175,7 +175,7 @@ pub fn healthy(base: &ParamSet) -> ParamSet {
 
 impl Cell {
     /// The cell of fault `fault` (a parameter's name) at `size`, pinion
-    /// speed `speed` [rpm] (None: the parameters' init.omega) and drive
+    /// speed `speed` \[rpm\] (None: the parameters' init.omega) and drive
     /// torque `t_in` [N m], on case C of `base`, checked with the settings
     /// `s` (record length, the mesh against the samples per revolution).
     pub fn new(base: &ParamSet, fault: &str, size: f64, speed: Option<f64>, t_in: f64, s: &RecordSettings) -> Result<Cell, StudyError> {
@@ -219,7 +219,7 @@ pub struct Record {
     pub seed: u32,
     /// Pinion revolutions averaged.
     pub revolutions: usize,
-    /// The transient left out [s].
+    /// The transient left out \[s\].
     pub discard: f64,
     /// In the order of [`Indicator::ALL`], NA4 and NB4 against this record alone.
     pub indicators: [f64; 10],

@@ -161,7 +161,7 @@ impl DiagnoseSettings {
     }
 }
 
-/// The record length [s] that holds `revolutions` pinion revolutions at the
+/// The record length \[s\] that holds `revolutions` pinion revolutions at the
 /// initial speed, and half a revolution more for the speed's fluctuation.
 pub(super) fn record_length(p: &Params, revolutions: usize) -> f64 {
     (revolutions as f64 + 0.5) * 2.0 * PI / p.omega0
@@ -205,7 +205,7 @@ pub struct Diagnosis {
 pub struct Samples {
     /// a_n [m/s^2].
     pub acceleration: Vec<f64>,
-    /// pinion.theta at the middle of each interval [rad].
+    /// pinion.theta at the middle of each interval \[rad\].
     pub theta: Vec<f64>,
     /// Each output of the list, its own unit.
     pub outputs: Vec<Vec<f64>>,

@@ -151,7 +151,7 @@ pub fn band_pass(x: &[f64], mesh: &Mesh) -> Result<Vec<f64>, DiagnosisError> {
     Ok(keep_orders(x, |o| o.abs_diff(mesh.teeth) <= mesh.band))
 }
 
-/// The envelope |x + i H[x]| of `x` (power-of-two length): the magnitude of
+/// The envelope |x + i H\[x\]| of `x` (power-of-two length): the magnitude of
 /// the analytic signal, whose spectrum is X_0, 2 X_k for 0 < k < N/2,
 /// X_{N/2}, and 0 at the negative frequencies (the FFT form of the Hilbert
 /// transform; Lebold et al. 2000, "Enveloping").

@@ -70,7 +70,7 @@ fn cubic(x: &[f64], u: f64) -> f64 {
     l0 * x[s] + l1 * x[s + 1] + l2 * x[s + 2] + l3 * x[s + 3]
 }
 
-/// The TSA of `x` over the revolutions of the shaft whose angle [rad] is
+/// The TSA of `x` over the revolutions of the shaft whose angle \[rad\] is
 /// `theta` (sampled at the same, uniform, times as `x`, increasing strictly
 /// from sample to sample), at `per_rev` = N samples a revolution (a power
 /// of two >= 8).

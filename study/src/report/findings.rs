@@ -20,14 +20,14 @@ pub struct Thresholds {
     pub te_rise_band: f64,
     /// The same for random friction [%].
     pub friction_rise_band: f64,
-    /// Pinion increases within this spread count as uniform [points].
+    /// Pinion increases within this spread count as uniform \[points\].
     pub uniform_spread: f64,
     /// Sidebands are "more developed" when the sideband-to-line power rises
-    /// by more than this in every response [dB].
+    /// by more than this in every response \[dB\].
     pub sideband_rise_db: f64,
-    /// The floor is "raised" when it rises by more than this in every response [dB].
+    /// The floor is "raised" when it rises by more than this in every response \[dB\].
     pub floor_rise_db: f64,
-    /// Below this sideband-to-line power the deterministic case has no sidebands [dB].
+    /// Below this sideband-to-line power the deterministic case has no sidebands \[dB\].
     pub no_sidebands_db: f64,
     /// Non-periodic fraction below which a portrait is a closed orbit [-].
     pub closed_orbit: f64,
@@ -104,7 +104,7 @@ fn finding(id: &'static str, text: String, claims: Vec<Claim>) -> Finding {
 pub struct Sensitivity {
     /// c in sigma_A^2 = sigma_B^2 (1 + c sigma_e^2), from the base run (pinion y) [1/m^2].
     pub c: f64,
-    /// The sigma_e that gives the paper's pinion-y ratio [m].
+    /// The sigma_e that gives the paper's pinion-y ratio \[m\].
     pub sigma_e_for_paper: f64,
     /// On the largest scanned sigma_e: predicted and computed increases [%].
     pub check: (f64, f64),

@@ -3,11 +3,11 @@
 
 use crate::signal::Psd;
 
-/// Outer edge of the sideband bands beyond the line band [Hz].
+/// Outer edge of the sideband bands beyond the line band \[Hz\].
 pub const SIDEBAND_SPAN: f64 = 120.0;
-/// Bands of this half-width around every mesh harmonic are left out of the floor [Hz].
+/// Bands of this half-width around every mesh harmonic are left out of the floor \[Hz\].
 pub const FLOOR_GUARD: f64 = 150.0;
-/// The floor is the median density over this range [Hz].
+/// The floor is the median density over this range \[Hz\].
 pub const FLOOR_RANGE: (f64, f64) = (200.0, 10_000.0);
 /// A line's peak is searched within this fraction of k f_m [-].
 pub const HARMONIC_TOLERANCE: f64 = 0.03;
@@ -15,7 +15,7 @@ pub const HARMONIC_TOLERANCE: f64 = 0.03;
 /// The PSD channels read out: pinion y, gear y, pinion theta, gear theta.
 pub const PSD_CHANNELS: [usize; 4] = [1, 4, 2, 5];
 
-/// Half-width of the line band around a mesh harmonic [Hz]: max(3 df, 1 % of f).
+/// Half-width of the line band around a mesh harmonic \[Hz\]: max(3 df, 1 % of f).
 fn line_half_width(psd: &Psd, f: f64) -> f64 {
     (3.0 * psd.df).max(0.01 * f)
 }
@@ -23,7 +23,7 @@ fn line_half_width(psd: &Psd, f: f64) -> f64 {
 /// What the spectrum shows at one mesh harmonic.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Line {
-    /// Frequency of the largest density within +-3 % of k f_m [Hz].
+    /// Frequency of the largest density within +-3 % of k f_m \[Hz\].
     pub f_peak: f64,
     /// That density [unit^2/Hz].
     pub psd_peak: f64,
@@ -31,7 +31,7 @@ pub struct Line {
     pub amplitude: f64,
     /// Power in the sideband bands w < |f - f_peak| <= w + SIDEBAND_SPAN [unit^2].
     pub sideband_power: f64,
-    /// 10 log10(sideband power / line power) [dB].
+    /// 10 log10(sideband power / line power) \[dB\].
     pub sideband_db: f64,
 }
 
@@ -42,11 +42,11 @@ pub struct Readout {
     pub lines: [Line; 2],
     /// Median density over FLOOR_RANGE away from the harmonics [unit^2/Hz].
     pub floor: f64,
-    /// Frequency of the largest density in FLOOR_RANGE [Hz].
+    /// Frequency of the largest density in FLOOR_RANGE \[Hz\].
     pub f_max: f64,
 }
 
-/// Reads the lines at f_m and 2 f_m (f_m the nominal mesh frequency [Hz]),
+/// Reads the lines at f_m and 2 f_m (f_m the nominal mesh frequency \[Hz\]),
 /// their sidebands and the floor out of `psd`.
 pub fn readout(psd: &Psd, f_m: f64) -> Readout {
     let line = |k: f64| {
