@@ -18,6 +18,7 @@ use crate::iso::{Deviations, IsoResonance};
 use crate::progress::Ordered;
 use crate::settings::Naming;
 use crate::signal::Estimate;
+use gearpair::core::batch::{BatchPath, SimBatch, LANES};
 use gearpair::core::{Inputs, Model, ParamError, ParamSet, Params, SimError, Simulation};
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -87,6 +88,21 @@ impl SweepTask {
         Ok(TaskResult { seed: self.params.seed, points, grid_steps: sim.state().k })
     }
 
+    /// Whether `other` is this task but for its seed: another realisation
+    /// of the same chain (the same parameters, leg, speeds and settings),
+    /// which can run beside it in a [`SimBatch`].
+    pub fn same_but_seed(&self, other: &SweepTask) -> bool {
+        let SweepTask { params, leg, speeds, t_load, t_in, cycles, settle_steps, f_static } = self;
+        params.params == other.params.params
+            && *leg == other.leg
+            && *speeds == other.speeds
+            && *t_load == other.t_load
+            && t_in.to_bits() == other.t_in.to_bits()
+            && *cycles == other.cycles
+            && *settle_steps == other.settle_steps
+            && f_static.to_bits() == other.f_static.to_bits()
+    }
+
     /// The inputs at visit j with the shaft's far end at `omega_in`.
     fn inputs(&self, j: usize, omega_in: f64) -> Inputs {
         Inputs { t_in: self.t_in, t_load: self.t_load[j], omega_in }
@@ -96,12 +112,25 @@ impl SweepTask {
     /// one settling time, with visit j's load.
     fn ramp(&self, sim: &mut Simulation, j: usize, cancel: &dyn Cancel) -> Result<(), SweepError> {
         let h = sim.model().params.h;
-        let (w0, w) = (rad_per_s(self.speeds[j - 1]), rad_per_s(self.speeds[j]));
-        let du = Inputs { omega_in: (w - w0) / (self.settle_steps as f64 * h), ..Inputs::default() };
-        sim.set_input_ramp(self.inputs(j, w0), du).map_err(|e| self.fail(j, h, e))?;
+        self.ramp_start(sim, j)?;
         let k = sim.state().k + self.settle_steps;
         cancel::advance(sim, k as f64 * h, cancel).map_err(|e| self.halt(j, h, e))?;
-        sim.set_inputs(self.inputs(j, w)).map_err(|e| self.fail(j, h, e))
+        self.ramp_end(sim, j)
+    }
+
+    /// Starts the ramp to visit j: omega_in from visit j - 1's speed on,
+    /// rising to visit j's over one settling time.
+    fn ramp_start(&self, sim: &mut Simulation, j: usize) -> Result<(), SweepError> {
+        let h = sim.model().params.h;
+        let (w0, w) = (rad_per_s(self.speeds[j - 1]), rad_per_s(self.speeds[j]));
+        let du = Inputs { omega_in: (w - w0) / (self.settle_steps as f64 * h), ..Inputs::default() };
+        sim.set_input_ramp(self.inputs(j, w0), du).map_err(|e| self.fail(j, h, e))
+    }
+
+    /// Ends the ramp to visit j: omega_in held at visit j's speed.
+    fn ramp_end(&self, sim: &mut Simulation, j: usize) -> Result<(), SweepError> {
+        let h = sim.model().params.h;
+        sim.set_inputs(self.inputs(j, rad_per_s(self.speeds[j]))).map_err(|e| self.fail(j, h, e))
     }
 
     /// Settles and records visit j.
@@ -135,6 +164,150 @@ impl SweepTask {
     }
 }
 
+/// Runs `tasks`, realisations of one chain ([`SweepTask::same_but_seed`]
+/// of the first) on `model` (their [`SweepTask::model`]), [`LANES`] at a
+/// time in a [`SimBatch`] on `path`: the outcome of each, bitwise its
+/// [`SweepTask::run_on`]'s. A realisation that fails stops alone, with the
+/// error its own run gives (its leg and speed); when `cancel` is set every
+/// one still running stops with [`SweepError::Cancelled`]. `on_speed` is
+/// called after each speed of each realisation. A lone realisation takes
+/// the scalar path (it would leave the other lanes idle), and tasks that are
+/// not one chain run one by one, each on its own model.
+pub fn run_batch_on(
+    tasks: &[&SweepTask],
+    model: &Arc<Model>,
+    path: BatchPath,
+    on_speed: &(dyn Fn() + Sync),
+    cancel: &dyn Cancel,
+) -> Vec<Result<TaskResult, SweepError>> {
+    let Some(chain) = tasks.first() else { return Vec::new() };
+    if !tasks.iter().all(|t| t.same_but_seed(chain)) {
+        let own = |t: &SweepTask| t.run_on(&Arc::new(t.model()?), on_speed, cancel);
+        return tasks.iter().map(|t| own(t)).collect();
+    }
+    let mut out = Vec::with_capacity(tasks.len());
+    for lanes in tasks.chunks(LANES) {
+        match lanes {
+            [t] => out.push(t.run_on(model, on_speed, cancel)),
+            _ => out.extend(run_lanes(lanes, model, path, on_speed, cancel)),
+        }
+    }
+    out
+}
+
+/// [`run_batch_on`] of 2 to [`LANES`] realisations of one chain.
+fn run_lanes(
+    tasks: &[&SweepTask],
+    model: &Arc<Model>,
+    path: BatchPath,
+    on_speed: &(dyn Fn() + Sync),
+    cancel: &dyn Cancel,
+) -> Vec<Result<TaskResult, SweepError>> {
+    let chain = tasks[0];
+    let h = model.params.h;
+    let sims: Vec<Simulation> =
+        tasks.iter().map(|t| Simulation::new(Arc::clone(model), t.params.seed, 0.0, chain.inputs(0, model.params.omega0))).collect();
+    let mut lanes = Lanes {
+        chain,
+        model,
+        path,
+        failed: sims.iter().map(|s| s.equilibrium().err().map(|e| chain.fail(0, h, e))).collect(),
+        points: tasks.iter().map(|_| Vec::with_capacity(chain.speeds.len())).collect(),
+        sims,
+    };
+    let done = (0..chain.speeds.len()).try_for_each(|j| {
+        lanes.visit(j, cancel)?;
+        lanes.failed.iter().filter(|f| f.is_none()).for_each(|_| on_speed());
+        Ok::<(), Halt>(())
+    });
+    let Lanes { failed, points, sims, .. } = lanes;
+    let mut out = Vec::with_capacity(tasks.len());
+    for ((f, points), (t, sim)) in failed.into_iter().zip(points).zip(tasks.iter().zip(sims)) {
+        out.push(match f {
+            Some(e) => Err(e),
+            None if done.is_err() => Err(SweepError::Cancelled),
+            None => Ok(TaskResult { seed: t.params.seed, points, grid_steps: sim.state().k }),
+        });
+    }
+    out
+}
+
+/// The realisations of one chain run side by side in the lanes of a
+/// batch, as they go.
+struct Lanes<'a> {
+    /// The chain (the first task; the others differ in their seeds alone) and its model.
+    chain: &'a SweepTask,
+    model: &'a Arc<Model>,
+    path: BatchPath,
+    /// The run of each lane (a [`SimBatch`] while it advances).
+    sims: Vec<Simulation>,
+    /// The error where each lane failed, and the figures of each speed it ran.
+    failed: Vec<Option<SweepError>>,
+    points: Vec<Vec<PointStats>>,
+}
+
+impl Lanes<'_> {
+    /// The lanes still running.
+    fn live(&self) -> [bool; LANES] {
+        std::array::from_fn(|l| self.failed.get(l).is_some_and(Option::is_none))
+    }
+
+    /// `f` of the runs as a batch (the runs move in and out, nothing is copied).
+    fn batched<T>(&mut self, f: impl FnOnce(&mut SimBatch) -> T) -> T {
+        let mut b = SimBatch::new(std::mem::take(&mut self.sims), self.path).expect("1 to LANES runs of one model");
+        let out = f(&mut b);
+        self.sims = b.into_lanes();
+        out
+    }
+
+    /// Visit j of every lane still running, as [`SweepTask::run_on`] makes
+    /// it (the ramp from the visit before, the settling, the record); a
+    /// lane that fails is left behind with its error. Err: cancelled.
+    fn visit(&mut self, j: usize, cancel: &dyn Cancel) -> Result<(), Halt> {
+        let chain = self.chain;
+        if j > 0 {
+            self.each(|sim| chain.ramp_start(sim, j));
+            self.advance(j, cancel)?;
+            self.each(|sim| chain.ramp_end(sim, j));
+        }
+        self.advance(j, cancel)?;
+        let (live, steps) = (self.live(), chain.record_steps(self.model, j));
+        let got = self.batched(|b| point::record_batch(b, live, steps, chain.f_static, cancel))?;
+        for (l, r) in got.into_iter().enumerate() {
+            match r {
+                Some(Ok(p)) => self.points[l].push(p),
+                Some(Err(e)) => self.failed[l] = Some(chain.fail(j, self.model.params.h, e)),
+                None => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// `f` of the run of each lane still running; a lane whose `f` fails
+    /// is left behind with its error.
+    fn each(&mut self, f: impl Fn(&mut Simulation) -> Result<(), SweepError>) {
+        for (sim, failed) in self.sims.iter_mut().zip(&mut self.failed).filter(|(_, f)| f.is_none()) {
+            *failed = f(sim).err();
+        }
+    }
+
+    /// Advances every lane still running by one settling time (the chain's
+    /// settling steps) at visit j, as [`cancel::advance`] advances a run.
+    fn advance(&mut self, j: usize, cancel: &dyn Cancel) -> Result<(), Halt> {
+        let live = self.live();
+        let Some(first) = (0..LANES).find(|&l| live[l]) else { return Ok(()) };
+        let h = self.model.params.h;
+        let tau = (self.sims[first].state().k + self.chain.settle_steps) as f64 * h;
+        let got = self.batched(|b| cancel::advance_batch(b, tau, live, cancel))?;
+        for (l, r) in got.into_iter().enumerate() {
+            if let Err(e) = r {
+                self.failed[l] = Some(self.chain.fail(j, h, e));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Where the tasks of a sweep run: [`LocalSweep`] on this process's rayon
 /// pool, or elsewhere (the Python package's Dask runner).
 pub trait SweepRunner {
@@ -142,8 +315,10 @@ pub trait SweepRunner {
     fn run(&self, tasks: &[SweepTask]) -> Result<Vec<TaskResult>, SweepError>;
 }
 
-/// Runs the tasks in parallel on rayon's pool in this process; the tasks
-/// that start at the same speed share one model.
+/// Runs the tasks in parallel on rayon's pool in this process, the
+/// realisations of each chain side by side in the lanes of a batch
+/// ([`batches`], [`run_batch_on`]); the tasks that start at the same speed
+/// share one model.
 #[derive(Clone, Copy, Default)]
 pub struct LocalSweep<'a> {
     /// Show the command line's progress bar (speeds done) on stderr.
@@ -172,20 +347,59 @@ impl SweepRunner for LocalSweep<'_> {
             }
         };
         let cancel = self.cancel.unwrap_or(&Never);
-        let out = tasks
-            .par_iter()
-            .zip(models.par_iter())
-            .map(|(t, m)| {
-                let r = t.run_on(m, &on_speed, cancel)?;
+        let batches = batches(tasks, crate::study::lanes_per_batch(tasks.len()));
+        let run = |batch: &Vec<usize>| -> Result<Vec<TaskResult>, SweepError> {
+            let lanes: Vec<&SweepTask> = batch.iter().map(|&i| &tasks[i]).collect();
+            let mut out = Vec::with_capacity(lanes.len());
+            for r in run_batch_on(&lanes, &models[batch[0]], BatchPath::Vector, &on_speed, cancel) {
+                out.push(r?);
                 if let Some(after) = self.after_task {
                     done.tick(|n| after(n, tasks.len()))?;
                 }
-                Ok(r)
-            })
-            .collect();
+            }
+            Ok(out)
+        };
+        let out = batches.par_iter().map(run).collect::<Result<Vec<_>, _>>().map(|got| in_task_order(tasks.len(), &batches, got));
         pb.finish();
         out
     }
+}
+
+/// The tasks grouped for [`run_batch_on`]: the indices of the realisations
+/// of each chain ([`SweepTask::same_but_seed`]), in the order of `tasks`,
+/// up to `lanes` (at most [`LANES`]) to a batch; every task in one batch,
+/// the batches in the order of their first tasks.
+pub fn batches(tasks: &[SweepTask], lanes: usize) -> Vec<Vec<usize>> {
+    let lanes = lanes.clamp(1, LANES);
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    // The batch still filling of each chain met so far.
+    let mut open: Vec<usize> = Vec::new();
+    for (i, t) in tasks.iter().enumerate() {
+        match open.iter_mut().find(|b| tasks[out[**b][0]].same_but_seed(t)) {
+            Some(b) if out[*b].len() < lanes => out[*b].push(i),
+            Some(b) => {
+                *b = out.len();
+                out.push(vec![i]);
+            }
+            None => {
+                open.push(out.len());
+                out.push(vec![i]);
+            }
+        }
+    }
+    out
+}
+
+/// The results of the tasks of `batches`, each batch's in its order, in
+/// the order of the tasks (`n` of them, each in one batch).
+pub fn in_task_order<T>(n: usize, batches: &[Vec<usize>], results: Vec<Vec<T>>) -> Vec<T> {
+    let mut slots: Vec<Option<T>> = (0..n).map(|_| None).collect();
+    for (b, got) in batches.iter().zip(results) {
+        for (&i, r) in b.iter().zip(got) {
+            slots[i] = Some(r);
+        }
+    }
+    slots.into_iter().flatten().collect()
 }
 
 /// The model of each task, built once per distinct parameter set.

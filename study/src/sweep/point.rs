@@ -4,7 +4,8 @@
 
 use crate::cancel::{self, Cancel, Halt, POLL_STEPS};
 use crate::run::channels_of;
-use gearpair::core::{Outputs, Simulation};
+use gearpair::core::batch::{SimBatch, LANES};
+use gearpair::core::{Outputs, SimError, Simulation};
 
 /// The figures of one speed. Lengths in m, accelerations in m/s^2 and
 /// rad/s^2, speeds in rad/s, shares and factors dimensionless.
@@ -245,4 +246,52 @@ pub fn record(sim: &mut Simulation, steps: u64, f_static: f64, cancel: &dyn Canc
         acc.push(&sim.outputs(), z_p);
     }
     Ok(acc.finish(f_static))
+}
+
+/// [`record`] of the lanes of `b` where `live` is true, advanced together
+/// one grid step at a time from their common grid index, with one
+/// reduction per lane: each lane's figures bitwise its [`record`]'s, or
+/// the error of the step where it failed (that lane stops there, the
+/// others go on); None for the lanes not recorded. `cancel` is polled
+/// about every [`POLL_STEPS`] grid steps of the batch's work.
+pub fn record_batch(
+    b: &mut SimBatch,
+    live: [bool; LANES],
+    steps: u64,
+    f_static: f64,
+    cancel: &dyn Cancel,
+) -> Result<[Option<Result<PointStats, SimError>>; LANES], Halt> {
+    let mut out: [Option<Result<PointStats, SimError>>; LANES] = std::array::from_fn(|_| None);
+    let mut live: [bool; LANES] = std::array::from_fn(|l| live[l] && l < b.lanes().len());
+    let Some(first) = (0..LANES).find(|&l| live[l]) else {
+        return Ok(out);
+    };
+    let sim = &b.lanes()[first];
+    let (h, z_p, k0) = (sim.model().params.h, sim.model().params.pinion.z as f64, sim.state().k);
+    let poll_every = (POLL_STEPS / live.iter().filter(|&&l| l).count() as u64).max(1);
+    let mut acc = [Accumulator::default(); LANES];
+    for j in 1..=steps {
+        if j % poll_every == 0 {
+            cancel::poll(cancel)?;
+        }
+        for (l, r) in b.advance_lanes((k0 + j) as f64 * h, live).into_iter().enumerate() {
+            if !live[l] {
+                continue;
+            }
+            match r {
+                Ok(()) => acc[l].push(&b.lanes()[l].outputs(), z_p),
+                Err(e) => {
+                    live[l] = false;
+                    out[l] = Some(Err(e));
+                }
+            }
+        }
+        if !live.contains(&true) {
+            break;
+        }
+    }
+    for l in (0..LANES).filter(|&l| live[l]) {
+        out[l] = Some(Ok(acc[l].finish(f_static)));
+    }
+    Ok(out)
 }
