@@ -4,11 +4,14 @@
 ``Submitter``: one task per realisation (``run_task`` on the task bytes the
 study made), results gathered in the order of the batch.
 ``gearpair.dataset(client=...)`` runs one task per partition (``run_all``),
-each writing its own Parquet file. ``gearpair.sweep(client=...)`` hands it every task of the sweep at once (a
-directed leg or an independent speed of one realisation). A task is a pure
-function of its bytes, so Dask may run it again (after a worker died) and
-get the same result; each batch's results are read once, in its order, so
-nothing is counted twice.
+each writing its own Parquet file. ``gearpair.sweep(client=...)`` hands it
+every task of the sweep at once (a directed leg or an independent speed of
+one realisation), the realisations of each leg or speed batched (up to
+four to a Dask task, run side by side in vector lanes on the worker,
+bitwise as one by one); progress counts the sweep's tasks, not the Dask
+tasks. A task is a pure function of its bytes, so Dask may run it again
+(after a worker died) and get the same result; each batch's results are
+read once, in its order, so nothing is counted twice.
 """
 from __future__ import annotations
 
@@ -18,14 +21,15 @@ from . import _native
 
 
 def run_task(task: bytes) -> bytes:
-    """Runs one realisation or sweep task from its task bytes (on a Dask worker)."""
+    """Runs one realisation, or a batch of sweep tasks, from its task bytes (on a Dask worker)."""
     return _native.run_task(task)
 
 
 class Submitter:
     """submit(label, tasks, cancelled) -> outcomes for ``gearpair._native.study``
     and ``gearpair._native.sweep``; `progress` is None or a callable
-    progress(label, done, total), called as each task finishes."""
+    progress(label, done, total), called for each task a Dask task carries
+    (``_native.tasks_in``: a sweep's batch carries several) as it finishes."""
 
     def __init__(self, client, progress=None):
         from distributed import Client
@@ -44,7 +48,8 @@ class Submitter:
 
         futures = self.client.map(run_task, tasks, pure=True)
         try:
-            pending, done = set(futures), 0
+            carried = {f.key: _native.tasks_in(t) for f, t in zip(futures, tasks)}
+            pending, done, total = set(futures), 0, sum(carried.values())
             while pending:
                 if cancelled():
                     raise KeyboardInterrupt("gearpair: cancelled")
@@ -52,9 +57,10 @@ class Submitter:
                     finished, pending = wait(pending, timeout=0.05, return_when="FIRST_COMPLETED")
                 except (TimeoutError, asyncio.TimeoutError):
                     continue
-                for _ in finished if self.progress is not None else ():
-                    done += 1
-                    self.progress(label, done, len(futures))
+                for f in finished if self.progress is not None else ():
+                    for _ in range(carried[f.key]):
+                        done += 1
+                        self.progress(label, done, total)
             return self.client.gather(futures)
         except BaseException:
             self.client.cancel(futures)

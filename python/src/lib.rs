@@ -17,8 +17,9 @@
 //!   cycle, as `gearpair static-te`;
 //! - `dataset_cell(...)`: one cell of `gearpair.dataset`'s grid, checked,
 //!   and its records (signals, indicators) for a list of seeds (dataset.rs);
-//! - `run_task(bytes) -> bytes`: one realisation or sweep task, what a Dask
-//!   worker runs.
+//! - `run_task(bytes) -> bytes`: one realisation, or a batch of a sweep's
+//!   tasks, what a Dask worker runs; `tasks_in(bytes) -> int`: how many
+//!   tasks such bytes carry (what the submitter's progress counts).
 //!
 //! The settings are checked by the study crate (StudySettings,
 //! SweepSettings), as the command line's flags are; its messages name them
@@ -496,15 +497,24 @@ fn diagnose<'py>(
     Ok(dict)
 }
 
-/// Runs one realisation of a study, or one task of a sweep, from its task
+/// Runs one realisation of a study, or a batch of a sweep's tasks (the
+/// realisations of one chain, side by side in vector lanes), from its task
 /// bytes (made by `study` or `sweep` for its submitter) and returns its
-/// outcome as bytes: its statistics, or its error's message. What a Dask
-/// worker runs; the GIL is released.
+/// outcome as bytes: its statistics (a batch's: each task's), or its
+/// error's message. What a Dask worker runs; the GIL is released.
 #[pyfunction]
 fn run_task<'py>(py: Python<'py>, task: &[u8]) -> Bound<'py, PyBytes> {
     let task = task.to_vec();
     let outcome = py.detach(move || gearpair_study::wire::run_task_bytes(&task));
     PyBytes::new(py, &outcome)
+}
+
+/// The number of tasks the task bytes `task` carry: a sweep batch's count,
+/// 1 for a realisation (or bytes that are neither). What the submitter's
+/// progress counts.
+#[pyfunction]
+fn tasks_in(task: &[u8]) -> usize {
+    gearpair_study::sweep::wire::tasks_in(task)
 }
 
 /// "; did you mean 'x'?" for the candidate nearest `name`, or "" (the
@@ -540,6 +550,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(diagnose, m)?)?;
     m.add_function(wrap_pyfunction!(run_task, m)?)?;
+    m.add_function(wrap_pyfunction!(tasks_in, m)?)?;
     m.add_function(wrap_pyfunction!(dataset::dataset_cell, m)?)?;
     Ok(())
 }

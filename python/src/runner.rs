@@ -91,7 +91,9 @@ impl Runner for Submit {
     }
 }
 
-/// Sends every task of a sweep, at once, to `submit("sweep", [task bytes]) -> [outcome bytes]`.
+/// Sends every task of a sweep, at once, to `submit("sweep", [task bytes]) -> [outcome bytes]`:
+/// a task's bytes carry a batch of the realisations of one chain, run
+/// side by side in vector lanes where it runs (study::sweep::wire).
 pub struct SubmitSweep<'a> {
     pub submit: Py<PyAny>,
     pub raised: &'a Raised,
@@ -100,13 +102,10 @@ pub struct SubmitSweep<'a> {
 
 impl SweepRunner for SubmitSweep<'_> {
     fn run(&self, tasks: &[SweepTask]) -> Result<Vec<TaskResult>, SweepError> {
-        let bytes: Vec<Vec<u8>> = tasks.iter().map(SweepTask::to_bytes).collect();
+        let (batches, bytes) = sweep_wire::batch_tasks(tasks);
         let outcomes = call_submit(&self.submit, "sweep", &bytes, &self.cancel)
             .map_err(|e| SweepError::Worker { message: self.raised.keep(e), user: false })?;
-        outcomes
-            .iter()
-            .map(|o| sweep_wire::outcome_from_bytes(o)?.map_err(|(message, user)| SweepError::Worker { message, user }))
-            .collect()
+        sweep_wire::batch_results(tasks.len(), &batches, &outcomes)
     }
 }
 

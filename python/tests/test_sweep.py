@@ -76,8 +76,9 @@ def test_isos_resonance_speed_and_the_modes_are_those_the_cli_prints(cli):
     assert_same(res["modes"], lin["modes"])
 
 
-# Tasks: a directed leg of a realisation, or an independent speed of one.
-@pytest.mark.parametrize("direction,tasks", [("independent", 4 * 2), ("both", 2 * 3)])
+# Dask tasks: a directed leg, or an independent speed, its realisations (up
+# to four) batched in one.
+@pytest.mark.parametrize("direction,tasks", [("independent", 4), ("both", 2)])
 def test_the_sweep_on_a_local_cluster_is_bitwise_the_local_run(client, direction, tasks):
     from distributed import get_task_stream
 
@@ -89,7 +90,7 @@ def test_the_sweep_on_a_local_cluster_is_bitwise_the_local_run(client, direction
         got = gearpair.sweep(client=client, progress=False, **settings)
     assert_same(got, local)
     ran = [t for t in ts.data if t["key"].startswith("run_task")]
-    assert len(ran) == tasks, "one task per chain or speed and realisation, none twice"
+    assert len(ran) == tasks, "one task per chain or speed, its realisations batched, none twice"
     assert {t["worker"] for t in ran} == workers, "both workers ran tasks"
 
 

@@ -69,6 +69,11 @@ impl Writer {
         self.u32(s.len() as u32);
         self.0.bytes(s.as_bytes());
     }
+    /// Bytes of their own framing (a batch's tasks), after their length (u64).
+    pub(crate) fn bytes(&mut self, b: &[u8]) {
+        self.u64(b.len() as u64);
+        self.0.bytes(b);
+    }
     /// The bytes written.
     pub(crate) fn into_bytes(self) -> Vec<u8> {
         self.0 .0
@@ -132,6 +137,11 @@ impl<'a> Reader<'a> {
         let n = self.u32()? as usize;
         let bytes = self.take(n)?;
         String::from_utf8(bytes.to_vec()).map_err(|_| WireError::Value { what: self.what, detail: "text that is not UTF-8" })
+    }
+    /// What [`Writer::bytes`] wrote.
+    pub(crate) fn bytes(&mut self) -> Result<&'a [u8], WireError> {
+        let n = self.usize()?;
+        self.take(n)
     }
     pub(crate) fn end(&self) -> Result<(), WireError> {
         match self.r.remaining() {

@@ -10,22 +10,42 @@
 //! the grid steps (u64), the number of speeds (u64) and each speed's
 //! figures ([`PointStats::values`]); or 1, whether the error is the user's,
 //! and its message.
+//!
+//! A batch of tasks (`GPsB`, what one Dask task carries: the realisations
+//! of a chain, run side by side in vector lanes, [`run_batch_on`]): the
+//! number of tasks (u64, at least 1), then each task's bytes (u64 length,
+//! then a `GPsw` task). Its outcome (`GPsR`): 0, the number of outcomes
+//! (u64) and each task's outcome (u64 length, then a `GPsr` result, in the
+//! order of the tasks); or 1, whether the error is the user's, and its
+//! message (bytes that are not a batch).
 
-use super::plan::{SweepTask, TaskResult};
+use super::plan::{batches, in_task_order, run_batch_on, SweepTask, TaskResult};
 use super::point::{PointStats, N_METRICS};
 use super::{Leg, SweepError};
+use crate::cancel::Never;
 use crate::frame::{read_outcome, read_params, write_outcome, write_params, Reader, WireError, Writer};
+use gearpair::core::batch::{BatchPath, LANES};
+use std::sync::Arc;
 
 const TASK_TAG: &[u8; 4] = b"GPsw";
 const RESULT_TAG: &[u8; 4] = b"GPsr";
+const BATCH_TAG: &[u8; 4] = b"GPsB";
+const BATCH_RESULT_TAG: &[u8; 4] = b"GPsR";
 
 /// How a sweep's task ended where it ran: its result, or its error's
 /// message and whether the user's input was wrong.
 pub type SweepOutcome = Result<TaskResult, (String, bool)>;
 
-/// Whether `b` is tagged as a sweep's task.
+/// Whether `b` is tagged as a sweep's task or batch of tasks.
 pub fn is_sweep_task(b: &[u8]) -> bool {
-    b.starts_with(TASK_TAG)
+    b.starts_with(TASK_TAG) || b.starts_with(BATCH_TAG)
+}
+
+/// The number of a sweep's tasks the task bytes `b` carry: a batch's count
+/// (what a Dask task's progress counts), 1 for anything else.
+pub fn tasks_in(b: &[u8]) -> usize {
+    let count = || Reader::new(b, BATCH_TAG, "sweep batch")?.usize();
+    count().unwrap_or(1).max(1)
 }
 
 const LEGS: [Leg; 3] = [Leg::Up, Leg::Down, Leg::Independent];
@@ -105,11 +125,105 @@ pub fn outcome_from_bytes(b: &[u8]) -> Result<SweepOutcome, WireError> {
     read_outcome(b, RESULT_TAG, "sweep result", read_result)
 }
 
-/// Runs the sweep task in `task` and returns its outcome as bytes; a task
-/// that cannot be read is an error outcome (not the user's).
+/// A batch of tasks as bytes (see the module's layout).
+pub fn batch_to_bytes(tasks: &[&SweepTask]) -> Vec<u8> {
+    let mut w = Writer::new(BATCH_TAG);
+    w.u64(tasks.len() as u64);
+    for t in tasks {
+        w.bytes(&t.to_bytes());
+    }
+    w.into_bytes()
+}
+
+/// The tasks of [`batch_to_bytes`], each read as [`SweepTask::from_bytes`] reads it.
+pub fn batch_from_bytes(b: &[u8]) -> Result<Vec<SweepTask>, WireError> {
+    let mut r = Reader::new(b, BATCH_TAG, "sweep batch")?;
+    let n = r.usize()?;
+    if n == 0 {
+        return Err(WireError::Value { what: "sweep batch", detail: "no task" });
+    }
+    // Each task needs its bytes: a count beyond what the bytes hold ends early, not in an allocation.
+    let mut tasks = Vec::new();
+    for _ in 0..n {
+        tasks.push(SweepTask::from_bytes(r.bytes()?)?);
+    }
+    r.end()?;
+    Ok(tasks)
+}
+
+/// The outcomes of a batch's tasks, in their order, as bytes; Err: the
+/// batch's bytes could not be read.
+pub fn outcomes_to_bytes(o: &Result<Vec<Result<TaskResult, SweepError>>, SweepError>) -> Vec<u8> {
+    let o = o.as_ref().map_err(|e| (e.to_string(), e.is_user_error()));
+    write_outcome(BATCH_RESULT_TAG, o, |w, outcomes| {
+        w.u64(outcomes.len() as u64);
+        for x in outcomes {
+            w.bytes(&outcome_to_bytes(x));
+        }
+    })
+}
+
+/// The outcomes from [`outcomes_to_bytes`].
+pub fn outcomes_from_bytes(b: &[u8]) -> Result<Result<Vec<SweepOutcome>, (String, bool)>, WireError> {
+    read_outcome(b, BATCH_RESULT_TAG, "sweep batch result", |r| {
+        let n = r.usize()?;
+        let mut out = Vec::new();
+        for _ in 0..n {
+            out.push(outcome_from_bytes(r.bytes()?)?);
+        }
+        Ok(out)
+    })
+}
+
+/// Runs the sweep task, or the batch of tasks, in `task` and returns its
+/// outcome (a batch's: the outcome of each task) as bytes; a task that
+/// cannot be read is an error outcome (not the user's). A batch's
+/// realisations of each chain run side by side in vector lanes
+/// ([`run_batch_on`] on [`BatchPath::Vector`]), bitwise as one by one.
 pub fn run_task_bytes(task: &[u8]) -> Vec<u8> {
-    let outcome = SweepTask::from_bytes(task).map_err(SweepError::from).and_then(|t| t.run());
-    outcome_to_bytes(&outcome)
+    if !task.starts_with(BATCH_TAG) {
+        let outcome = SweepTask::from_bytes(task).map_err(SweepError::from).and_then(|t| t.run());
+        return outcome_to_bytes(&outcome);
+    }
+    let outcomes = batch_from_bytes(task).map_err(SweepError::from).map(|tasks| run_batch(&tasks));
+    outcomes_to_bytes(&outcomes)
+}
+
+/// The outcome of each of `tasks`, in their order: the realisations of each
+/// chain side by side in lanes, [`LANES`] at a time, on the chain's model.
+fn run_batch(tasks: &[SweepTask]) -> Vec<Result<TaskResult, SweepError>> {
+    let batches = batches(tasks, LANES);
+    let run = |b: &Vec<usize>| -> Vec<Result<TaskResult, SweepError>> {
+        let lanes: Vec<&SweepTask> = b.iter().map(|&i| &tasks[i]).collect();
+        match lanes[0].model() {
+            Ok(model) => run_batch_on(&lanes, &Arc::new(model), BatchPath::Vector, &|| (), &Never),
+            Err(e) => lanes.iter().map(|_| Err(e.clone().into())).collect(),
+        }
+    };
+    in_task_order(tasks.len(), &batches, batches.iter().map(run).collect())
+}
+
+/// The sweep's tasks in the batches a worker runs ([`batches`]: the
+/// realisations of each chain, up to [`LANES`] to a batch), and each batch
+/// as bytes.
+pub fn batch_tasks(tasks: &[SweepTask]) -> (Vec<Vec<usize>>, Vec<Vec<u8>>) {
+    let batches = batches(tasks, LANES);
+    let bytes = batches.iter().map(|b| batch_to_bytes(&b.iter().map(|&i| &tasks[i]).collect::<Vec<_>>())).collect();
+    (batches, bytes)
+}
+
+/// The result of each of the `n` tasks of [`batch_tasks`]'s `batches` from
+/// the outcome bytes of each batch, in the order of the tasks; Err: the
+/// first task in that order that failed (or the first batch whose bytes
+/// were refused), or outcomes that are not one per task.
+pub fn batch_results(n: usize, batches: &[Vec<usize>], outcomes: &[Vec<u8>]) -> Result<Vec<TaskResult>, SweepError> {
+    let worker = |(message, user): (String, bool)| SweepError::Worker { message, user };
+    let got = outcomes.iter().map(|o| outcomes_from_bytes(o)?.map_err(worker)).collect::<Result<Vec<_>, SweepError>>()?;
+    let counted: usize = got.iter().map(Vec::len).sum();
+    if got.len() != batches.len() || batches.iter().zip(&got).any(|(b, o)| b.len() != o.len()) {
+        return Err(SweepError::RunnerCount { asked: n, got: counted });
+    }
+    in_task_order(n, batches, got).into_iter().map(|o| o.map_err(worker)).collect()
 }
 
 #[cfg(test)]
@@ -164,5 +278,51 @@ mod tests {
         assert!(!user && message.contains("GearPair sweep task"), "{message}");
         // A study's result is not a sweep's.
         assert!(matches!(outcome_from_bytes(&crate::wire::run_task_bytes(b"junk")), Err(WireError::Tag { .. })));
+    }
+
+    #[test]
+    fn a_batch_run_from_bytes_gives_each_tasks_outcome_and_counts_its_tasks() {
+        // Two legs of two realisations and one task that diverges: three chains.
+        let mut tasks = plan(Direction::Both).tasks();
+        let mut bad = tasks[0].clone();
+        bad.params.params.h = 1e-3;
+        tasks.push(bad);
+        let (batches, bytes) = batch_tasks(&tasks);
+        assert_eq!(batches, vec![vec![0, 1], vec![2, 3], vec![4]], "each chain's realisations in one batch");
+        assert_eq!(bytes.iter().map(|b| tasks_in(b)).collect::<Vec<_>>(), [2, 2, 1]);
+        assert_eq!(tasks_in(&tasks[0].to_bytes()), 1);
+        let refs: Vec<&SweepTask> = batches[0].iter().map(|&i| &tasks[i]).collect();
+        assert_eq!(batch_from_bytes(&bytes[0]).unwrap(), refs.into_iter().cloned().collect::<Vec<_>>());
+        let outcomes: Vec<Vec<u8>> = bytes.iter().map(|b| crate::wire::run_task_bytes(b)).collect();
+        let Err(SweepError::Worker { message, .. }) = batch_results(tasks.len(), &batches, &outcomes) else {
+            panic!("the diverging task's error")
+        };
+        assert!(message.contains("the up sweep diverged at 1000 rpm"), "{message}");
+        let got = batch_results(4, &batches[..2], &outcomes[..2]).unwrap();
+        for (t, g) in tasks.iter().zip(&got) {
+            assert_eq!(bits(g), bits(&t.run().unwrap()));
+        }
+        // Outcomes that are not one per task are refused.
+        let short = [outcomes[0].clone()];
+        assert!(matches!(batch_results(4, &batches[..2], &short), Err(SweepError::RunnerCount { asked: 4, got: 2 })));
+        let swapped = [outcomes[2].clone(), outcomes[1].clone()];
+        assert!(matches!(batch_results(4, &batches[..2], &swapped), Err(SweepError::RunnerCount { asked: 4, got: 3 })));
+    }
+
+    #[test]
+    fn bad_batch_bytes_are_an_error_outcome() {
+        let tasks = plan(Direction::Up).tasks();
+        let b = batch_to_bytes(&[&tasks[0], &tasks[1]]);
+        assert!(matches!(batch_from_bytes(&b[..b.len() - 1]), Err(WireError::Truncated { .. })));
+        let mut empty = Writer::new(BATCH_TAG);
+        empty.u64(0);
+        let empty = empty.into_bytes();
+        assert!(matches!(batch_from_bytes(&empty), Err(WireError::Value { .. })));
+        let Err((message, user)) = outcomes_from_bytes(&run_task_bytes(&empty)).unwrap() else { panic!("an error") };
+        assert!(!user && message.contains("no task"), "{message}");
+        // A batch claiming more tasks than its bytes hold ends early.
+        let mut huge = Writer::new(BATCH_TAG);
+        huge.u64(u64::MAX >> 8);
+        assert!(matches!(batch_from_bytes(&huge.into_bytes()), Err(WireError::Truncated { .. })));
     }
 }
