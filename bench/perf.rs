@@ -18,6 +18,10 @@
 //! - `ensemble N T`      N realisations of T s of one shared model on 1 and on 2 threads (rayon)
 //! - `sweep P R`         `gearpair sweep` of the paper's pair, P speeds up and down, R realisations,
 //!   on 1 and 2 threads: speeds per second, beside plain RK4 steps of the held model
+//! - `sweep-batch P R REPS` the tasks of `gearpair sweep` (P speeds up and down, R
+//!   realisations; 86 8 is the default sweep) on one thread: one by one (scalar)
+//!   against the realisations of each leg batched in lanes (vector, portable),
+//!   interleaved, CPU and wall seconds, best of REPS each; the results checked bitwise
 //! - `dump DIR T`        constants, stiffness table, Gaussian samples and
 //!   reference trajectories for the C loop and the Python baselines
 //! - `fingerprint T`     the state after T s as bit patterns (bit-identity checks)
@@ -29,7 +33,9 @@ use gearpair::core::batch::{BatchPath, SimBatch, LANES};
 use gearpair::core::excitation::{gaussian, Source};
 use gearpair::core::integrator::balanced_load_torque;
 use gearpair::core::{Inputs, Model, ParamSet, Params, Simulation, N_STATE, T_IN_RATED};
-use gearpair_study::sweep::{run_sweep, sweep_base_params, SweepSpec};
+use gearpair_study::cancel::Never;
+use gearpair_study::sweep::plan::{batches, run_batch_on, SweepTask};
+use gearpair_study::sweep::{run_sweep, sweep_base_params, SweepPlan, SweepSpec};
 use rayon::prelude::*;
 use std::hint::black_box;
 use std::io::Write;
@@ -343,6 +349,66 @@ fn sweep(points: usize, reals: usize) {
     println!("sweep_step_cost_vs_plain {:.3}", plain_cpu / rates[0].1);
 }
 
+/// The tasks of the sweep of `points` speeds up and down and `reals`
+/// realisations (otherwise `gearpair sweep`'s defaults) on the calling
+/// thread: each task alone ([`SweepTask::run_on`], the scalar path)
+/// against the realisations of each leg in the lanes of a batch
+/// ([`run_batch_on`] on the vector path and on the portable fallback),
+/// interleaved so that all see the same machine load; CPU seconds of the
+/// thread and wall seconds, best of `reps` each. Every task's figures are
+/// bitwise the scalar run's (checked).
+fn sweep_batch(points: usize, reals: usize, reps: usize) {
+    let spec = SweepSpec { points, realisations: reals, progress: false, ..SweepSpec::default() };
+    let plan = SweepPlan::new(&sweep_base_params(), &spec).expect("plan");
+    let tasks = plan.tasks();
+    let groups = batches(&tasks, LANES);
+    let bits = |r: &gearpair_study::sweep::plan::TaskResult| -> Vec<u64> {
+        let mut v: Vec<u64> = r.points.iter().flat_map(|p| p.values()).map(f64::to_bits).collect();
+        v.push(r.grid_steps);
+        v
+    };
+    // Each leg's model built once, for its realisations, on either path.
+    let run = |path: Option<BatchPath>| -> Vec<Vec<u64>> {
+        let mut out = vec![Vec::new(); tasks.len()];
+        for g in &groups {
+            let lanes: Vec<&SweepTask> = g.iter().map(|&i| &tasks[i]).collect();
+            let m = Arc::new(lanes[0].model().expect("model"));
+            let got = match path {
+                None => lanes.iter().map(|t| t.run_on(&m, &|| (), &Never)).collect(),
+                Some(path) => run_batch_on(&lanes, &m, path, &|| (), &Never),
+            };
+            for (&i, r) in g.iter().zip(got) {
+                out[i] = bits(&r.expect("task"));
+            }
+        }
+        out
+    };
+    let paths = [("scalar", None), ("vector", Some(BatchPath::Vector)), ("portable", Some(BatchPath::Portable))];
+    let (mut cpu, mut wall) = ([f64::INFINITY; 3], [f64::INFINITY; 3]);
+    let mut want = Vec::new();
+    for _ in 0..reps {
+        for (i, &(_, path)) in paths.iter().enumerate() {
+            let (t0, c0) = (Instant::now(), thread_cpu());
+            let got = black_box(run(path));
+            cpu[i] = cpu[i].min(thread_cpu() - c0);
+            wall[i] = wall[i].min(t0.elapsed().as_secs_f64());
+            if path.is_none() {
+                want = got;
+            } else {
+                assert!(got == want, "a batched task left its scalar run");
+            }
+        }
+    }
+    println!("sweep_batch_tasks {} batches {} points {points} realisations {reals}", tasks.len(), groups.len());
+    for (i, (name, _)) in paths.iter().enumerate() {
+        println!("sweep_batch_{name}_cpu_s {:.3}", cpu[i]);
+        println!("sweep_batch_{name}_wall_s {:.3}", wall[i]);
+    }
+    println!("sweep_batch_vector_vs_scalar_cpu {:.3}", cpu[0] / cpu[1]);
+    println!("sweep_batch_portable_vs_scalar_cpu {:.3}", cpu[0] / cpu[2]);
+    println!("sweep_batch_vector_vs_scalar_wall {:.3}", wall[0] / wall[1]);
+}
+
 /// The state after T s as bit patterns, at the operating point and in two
 /// variants that take the other branches of the right-hand side (pitch
 /// deviations on and a TE phase; speed-driven with a regulating load).
@@ -488,8 +554,9 @@ fn main() {
         Some("dump") => dump(&arg(&a, 1, "target/bench".to_string()), arg(&a, 2, 0.02)),
         Some("fingerprint") => fingerprint(arg(&a, 1, 0.1)),
         Some("sweep") => sweep(arg(&a, 1, 18), arg(&a, 2, 4)),
+        Some("sweep-batch") => sweep_batch(arg(&a, 1, 18), arg(&a, 2, 8), arg(&a, 3, 2)),
         _ => {
-            eprintln!("usage: perf h | rk4 T REPS | cancel T REPS | count N | count-baseline N | batch T REPS | count-batch[-portable|-scalar] N | setup REPS | ensemble N T | sweep P R | dump DIR T | fingerprint T");
+            eprintln!("usage: perf h | rk4 T REPS | cancel T REPS | count N | count-baseline N | batch T REPS | count-batch[-portable|-scalar] N | setup REPS | ensemble N T | sweep P R | sweep-batch P R REPS | dump DIR T | fingerprint T");
             std::process::exit(2);
         }
     }
