@@ -399,7 +399,8 @@ fn sweep_batch(points: usize, reals: usize, reps: usize) {
             }
         }
     }
-    println!("sweep_batch_tasks {} batches {} points {points} realisations {reals}", tasks.len(), groups.len());
+    println!("sweep_batch_tasks {}", tasks.len());
+    println!("sweep_batch_batches {}", groups.len());
     for (i, (name, _)) in paths.iter().enumerate() {
         println!("sweep_batch_{name}_cpu_s {:.3}", cpu[i]);
         println!("sweep_batch_{name}_wall_s {:.3}", wall[i]);

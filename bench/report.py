@@ -52,6 +52,9 @@ def main():
         f"plain advance_to of the held pair: {g('sweep_plain_rk4_steps_per_cpu_s') / 1e6:.2f} M -> x{g('sweep_step_cost_vs_plain'):.2f} per step")
     row("  CPU time per speed, 1 / 2 threads", f"{g('sweep_1_threads_cpu_ms_per_point'):.2f} / {g('sweep_2_threads_cpu_ms_per_point'):.2f} ms",
         f"scaling on 2 idle cores x{g('sweep_cpu_scaling_1_to_2'):.2f}")
+    row(f"  sweep's {int(g('sweep_batch_tasks'))} tasks in {int(g('sweep_batch_batches'))} batches of vector lanes, CPU s, 1 thread",
+        f"vector {g('sweep_batch_vector_cpu_s'):.2f} s (x{g('sweep_batch_vector_vs_scalar_cpu'):.2f}), portable {g('sweep_batch_portable_cpu_s'):.2f} s"
+        f" (x{g('sweep_batch_portable_vs_scalar_cpu'):.2f})", f"one by one {g('sweep_batch_scalar_cpu_s'):.2f} s; the same bits")
     h = g("core_h")
     n3 = round(1e-3 / h)
     t_step = g("dostep_ns_1e-3") / n3  # the integration's own cost per RK4 step

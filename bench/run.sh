@@ -108,6 +108,9 @@ if [ "$QUICK" = 1 ]; then "$PERF" ensemble 8 0.05; else "$PERF" ensemble 16 0.1;
 say "sweep throughput, 1 and 2 threads, beside plain RK4 steps"
 if [ "$QUICK" = 1 ]; then "$PERF" sweep 8 2; else "$PERF" sweep 18 4; fi | rec
 
+say "the sweep's tasks on one thread, one by one against each leg's realisations in vector lanes (interleaved, best of each)"
+if [ "$QUICK" = 1 ]; then "$PERF" sweep-batch 8 4 1; else "$PERF" sweep-batch 18 8 2; fi | rec
+
 say "fmi2DoStep through the C API"
 T_FMI=0.2
 [ "$QUICK" = 1 ] && T_FMI=0.05
