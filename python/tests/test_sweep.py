@@ -103,11 +103,14 @@ def test_a_worker_killed_mid_sweep_leaves_the_result_unchanged():
     assert_same(got, ref)
 
 
-def test_sweep_progress_is_reported_for_every_task(client):
+# One realisation: a Dask task per speed; two: a Dask task carries both.
+@pytest.mark.parametrize("realisations", [1, 2])
+def test_sweep_progress_is_reported_for_every_task(client, realisations):
     seen = []
-    settings = dict(SMALL, realisations=1, direction="independent")
+    settings = dict(SMALL, realisations=realisations, direction="independent")
     gearpair.sweep(client=client, progress=lambda *a: seen.append(a), **settings)
-    assert seen == [("sweep", 1, 3), ("sweep", 2, 3), ("sweep", 3, 3)]
+    tasks = 3 * realisations
+    assert seen == [("sweep", n, tasks) for n in range(1, tasks + 1)]
     local = []
     gearpair.sweep(progress=lambda *a: local.append(a), **settings)
     assert sorted(local) == seen
