@@ -6,8 +6,9 @@
 2. The study's realisations per second: locally (rayon, every core) and on
    a dask.distributed LocalCluster with 1 and with 2 worker processes (one
    thread each): the scaling from 1 to 2 workers. Likewise an independent
-   speed sweep (tasks per second, one task per speed and realisation),
-   checked bitwise against the local sweep.
+   speed sweep (tasks per second, one task per speed and realisation; a
+   Dask task carries a speed's realisations), checked bitwise against the
+   local sweep.
 3. The same realisation by stepping GearPair.fmu through fmpy (doStep at
    the output interval, the six accelerations read after each step, their
    standard deviations with numpy): what a Python user had before.
@@ -95,8 +96,8 @@ def main():
     rec("study_discard_s", local["settings"]["discard"])
     rec("study_record_s", STUDY["duration"])
     rec("study_realisations", R)
-    # The sweep: an independent sweep, one task per speed and realisation,
-    # with the default 100 mesh cycles per speed (small tasks) and with 2000.
+    # The sweep: an independent sweep, one task per speed and realisation (a
+    # Dask task carries a speed's realisations, batched in lanes), with the default 100 mesh cycles per speed (small tasks) and with 2000.
     SWEEP = dict(from_rpm=1000.0, to_rpm=8000.0, points=8 if QUICK else 16, realisations=2, direction="independent",
                  progress=False)  # fmt: skip
     SWEEP_TASKS = SWEEP["points"] * SWEEP["realisations"]
