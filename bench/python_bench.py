@@ -97,7 +97,8 @@ def main():
     rec("study_record_s", STUDY["duration"])
     rec("study_realisations", R)
     # The sweep: an independent sweep, one task per speed and realisation (a
-    # Dask task carries a speed's realisations, batched in lanes), with the default 100 mesh cycles per speed (small tasks) and with 2000.
+    # Dask task carries a speed's realisations, batched in lanes), with the
+    # default 100 mesh cycles per speed (small tasks) and with 2000.
     SWEEP = dict(from_rpm=1000.0, to_rpm=8000.0, points=8 if QUICK else 16, realisations=2, direction="independent",
                  progress=False)  # fmt: skip
     SWEEP_TASKS = SWEEP["points"] * SWEEP["realisations"]
