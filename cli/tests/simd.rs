@@ -1,5 +1,5 @@
-//! The batch path chosen at run time (GEARPAIR_SIMD, study::lanes): every
-//! path gives the same bytes, and a value that names no path is refused
+//! The batch path chosen at run time (GEARPAIR_SIMD, study::lanes): a
+//! study, a sweep and a diagnosis give the same bytes on every path, and a value that names no path is refused
 //! with exit code 2 before any work.
 
 use std::path::{Path, PathBuf};
@@ -58,6 +58,13 @@ fn a_study_gives_the_same_bytes_on_every_batch_path() {
     same_bytes_on_every_path("study", &args, &["results.json", "psd.csv"]);
 }
 
+/// Three realisations of each leg, a batch of three lanes each.
+#[test]
+fn a_sweep_gives_the_same_bytes_on_every_batch_path() {
+    let args = ["sweep", "--from", "6000", "--to", "7000", "--points", "3", "--cycles", "30", "--realisations", "3"];
+    same_bytes_on_every_path("sweep", &args, &["sweep.csv"]);
+}
+
 #[test]
 fn a_diagnosis_gives_the_same_bytes_on_every_batch_path() {
     let args = ["diagnose", "--fault", "te.pitch_sigma", "--sizes", "0,2e-5", "--realisations", "6", "--far", "0.2", "--revolutions", "1"];
@@ -66,7 +73,7 @@ fn a_diagnosis_gives_the_same_bytes_on_every_batch_path() {
 
 #[test]
 fn a_value_that_names_no_path_is_refused_before_any_work() {
-    for sub in [&["study", "--no-step-study"][..], &["diagnose", "--fault", "te.pitch_sigma", "--sizes", "1e-5"]] {
+    for sub in [&["study", "--no-step-study"][..], &["sweep"], &["diagnose", "--fault", "te.pitch_sigma", "--sizes", "1e-5"]] {
         let out = out_dir("bogus");
         let o = gearpair("avx2", sub, &out);
         assert_eq!(o.status.code(), Some(2), "{sub:?}");

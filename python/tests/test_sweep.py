@@ -76,8 +76,9 @@ def test_isos_resonance_speed_and_the_modes_are_those_the_cli_prints(cli):
     assert_same(res["modes"], lin["modes"])
 
 
-# Tasks: a directed leg of a realisation, or an independent speed of one.
-@pytest.mark.parametrize("direction,tasks", [("independent", 4 * 2), ("both", 2 * 3)])
+# Dask tasks: a directed leg, or an independent speed, its realisations (up
+# to four) batched in one.
+@pytest.mark.parametrize("direction,tasks", [("independent", 4), ("both", 2)])
 def test_the_sweep_on_a_local_cluster_is_bitwise_the_local_run(client, direction, tasks):
     from distributed import get_task_stream
 
@@ -89,7 +90,7 @@ def test_the_sweep_on_a_local_cluster_is_bitwise_the_local_run(client, direction
         got = gearpair.sweep(client=client, progress=False, **settings)
     assert_same(got, local)
     ran = [t for t in ts.data if t["key"].startswith("run_task")]
-    assert len(ran) == tasks, "one task per chain or speed and realisation, none twice"
+    assert len(ran) == tasks, "one task per chain or speed, its realisations batched, none twice"
     assert {t["worker"] for t in ran} == workers, "both workers ran tasks"
 
 
@@ -102,11 +103,14 @@ def test_a_worker_killed_mid_sweep_leaves_the_result_unchanged():
     assert_same(got, ref)
 
 
-def test_sweep_progress_is_reported_for_every_task(client):
+# One realisation: a Dask task per speed; two: a Dask task carries both.
+@pytest.mark.parametrize("realisations", [1, 2])
+def test_sweep_progress_is_reported_for_every_task(client, realisations):
     seen = []
-    settings = dict(SMALL, realisations=1, direction="independent")
+    settings = dict(SMALL, realisations=realisations, direction="independent")
     gearpair.sweep(client=client, progress=lambda *a: seen.append(a), **settings)
-    assert seen == [("sweep", 1, 3), ("sweep", 2, 3), ("sweep", 3, 3)]
+    tasks = 3 * realisations
+    assert seen == [("sweep", n, tasks) for n in range(1, tasks + 1)]
     local = []
     gearpair.sweep(progress=lambda *a: local.append(a), **settings)
     assert sorted(local) == seen

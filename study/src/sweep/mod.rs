@@ -426,6 +426,7 @@ pub fn run_sweep(params: &Params, spec: &SweepSpec) -> Result<SweepResult, Sweep
 /// does not depend on the runner.
 pub fn run_sweep_on(params: &Params, spec: &SweepSpec, runner: &dyn SweepRunner) -> Result<SweepResult, SweepError> {
     let start = Instant::now();
+    crate::lanes::path()?; // a bad GEARPAIR_SIMD refused before any work
     let plan = SweepPlan::new(params, spec)?;
     let results = runner.run(&plan.tasks())?;
     plan.finish(results, start)
