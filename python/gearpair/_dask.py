@@ -1,8 +1,10 @@
 """The study's realisations and the sweep's tasks as ``dask.distributed`` tasks.
 
 ``gearpair.study(client=...)`` hands each batch of realisations to a
-``Submitter``: one task per realisation (``run_task`` on the task bytes the
-study made), results gathered in the order of the batch.
+``Submitter`` as tasks of up to four realisations each (``run_task`` on the
+task bytes the study made; the worker runs them together in vector lanes,
+each bitwise its run alone), results gathered in the order of the batch;
+the progress counts realisations, as the local study's does.
 ``gearpair.dataset(client=...)`` runs one task per partition (``run_all``),
 each writing its own Parquet file. ``gearpair.sweep(client=...)`` hands it every task of the sweep at once (a
 directed leg or an independent speed of one realisation). A task is a pure
@@ -23,9 +25,11 @@ def run_task(task: bytes) -> bytes:
 
 
 class Submitter:
-    """submit(label, tasks, cancelled) -> outcomes for ``gearpair._native.study``
-    and ``gearpair._native.sweep``; `progress` is None or a callable
-    progress(label, done, total), called as each task finishes."""
+    """submit(label, tasks, cancelled, sizes) -> outcomes for
+    ``gearpair._native.study`` and ``gearpair._native.sweep``; `progress` is
+    None or a callable progress(label, done, total), called as each task
+    finishes, counting `sizes` (the study's realisations of each task; the
+    sweep passes none: one per task)."""
 
     def __init__(self, client, progress=None):
         from distributed import Client
@@ -35,16 +39,21 @@ class Submitter:
         self.client = client
         self.progress = progress
 
-    def __call__(self, label, tasks, cancelled=lambda: False):
+    def __call__(self, label, tasks, cancelled=lambda: False, sizes=None):
         """Runs `tasks` on the cluster and returns their outcomes in order;
         every 0.05 s it asks `cancelled()` (set by Ctrl-C in the calling
         thread) and, when true, cancels the futures and raises
-        KeyboardInterrupt."""
+        KeyboardInterrupt. `sizes[i]` is what task i counts for in the
+        progress (default 1 each)."""
         from distributed import wait
 
+        sizes = [1] * len(tasks) if sizes is None else list(sizes)
+        if len(sizes) != len(tasks):
+            raise ValueError(f"sizes: one per task ({len(tasks)}), not {len(sizes)}")
         futures = self.client.map(run_task, tasks, pure=True)
+        size = {f.key: n for f, n in zip(futures, sizes)}
         try:
-            pending, done = set(futures), 0
+            pending, done, total = set(futures), 0, sum(sizes)
             while pending:
                 if cancelled():
                     raise KeyboardInterrupt("gearpair: cancelled")
@@ -52,9 +61,9 @@ class Submitter:
                     finished, pending = wait(pending, timeout=0.05, return_when="FIRST_COMPLETED")
                 except (TimeoutError, asyncio.TimeoutError):
                     continue
-                for _ in finished if self.progress is not None else ():
-                    done += 1
-                    self.progress(label, done, len(futures))
+                for f in finished if self.progress is not None else ():
+                    done += size[f.key]
+                    self.progress(label, done, total)
             return self.client.gather(futures)
         except BaseException:
             self.client.cancel(futures)

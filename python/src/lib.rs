@@ -17,8 +17,8 @@
 //!   cycle, as `gearpair static-te`;
 //! - `dataset_cell(...)`: one cell of `gearpair.dataset`'s grid, checked,
 //!   and its records (signals, indicators) for a list of seeds (dataset.rs);
-//! - `run_task(bytes) -> bytes`: one realisation or sweep task, what a Dask
-//!   worker runs.
+//! - `run_task(bytes) -> bytes`: a study's task (up to four realisations,
+//!   in vector lanes) or a sweep's task, what a Dask worker runs.
 //!
 //! The settings are checked by the study crate (StudySettings,
 //! SweepSettings), as the command line's flags are; its messages name them
@@ -329,11 +329,13 @@ fn study_config(params: Option<&Bound<'_, PyAny>>, settings: StudySettings) -> R
 /// `--set` does.
 ///
 /// progress: True shows a progress bar; a callable is called as
-/// progress(label, done, total) after each realisation.
-/// submit: a callable submit(label, [task bytes], cancelled) -> [outcome
-/// bytes] that runs the realisations elsewhere (and stops when
+/// progress(label, done, total) after each batch of lanes (up to four
+/// realisations run together), done counting realisations.
+/// submit: a callable submit(label, [task bytes], cancelled, sizes) ->
+/// [outcome bytes] that runs the realisations elsewhere (and stops when
 /// `cancelled()`, set by Ctrl-C) (gearpair.study(client=...) passes
-/// Dask's); each task is run by run_task. out: a folder for the command
+/// Dask's); each task carries up to four realisations (`sizes`: how many)
+/// and is run by run_task. out: a folder for the command
 /// line's report (report.md, results.json, psd.csv; the figures are drawn
 /// by the command line only).
 ///
@@ -496,9 +498,10 @@ fn diagnose<'py>(
     Ok(dict)
 }
 
-/// Runs one realisation of a study, or one task of a sweep, from its task
-/// bytes (made by `study` or `sweep` for its submitter) and returns its
-/// outcome as bytes: its statistics, or its error's message. What a Dask
+/// Runs a study's task (its realisations, in vector lanes), or one task of
+/// a sweep, from its task bytes (made by `study` or `sweep` for its
+/// submitter) and returns its outcome as bytes: for a study, each
+/// realisation's statistics or its error's message, in order. What a Dask
 /// worker runs; the GIL is released.
 #[pyfunction]
 fn run_task<'py>(py: Python<'py>, task: &[u8]) -> Bound<'py, PyBytes> {

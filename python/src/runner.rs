@@ -1,8 +1,10 @@
 //! Runners of the study's realisations and the sweep's tasks from Python:
 //! [`Submit`] and [`SubmitSweep`] hand each batch, as task bytes, to a
 //! Python callable (the Dask submitter of `gearpair/_dask.py`) and read
-//! back the outcomes; [`LocalReporting`] runs realisations on rayon's pool
-//! here and tells a Python callable after each. Either way the study crate
+//! back the outcomes (a study's task carries a batch of lanes of
+//! realisations); [`LocalReporting`] runs realisations on rayon's pool here
+//! in batches of lanes, as [`gearpair_study::Local`] does, and tells a
+//! Python callable after each batch. Either way the study crate
 //! aggregates in its fixed order (seeds, the sweep plan's tasks), so the
 //! figures are those of the local run.
 //!
@@ -11,15 +13,17 @@
 //! the study returns, as it was.
 
 use crate::interrupt::Cancelled;
-use gearpair::core::ParamSet;
-use gearpair_study::run::{run_realisation_until, RunStats};
+use gearpair::core::batch::BatchPath;
+use gearpair_study::progress::Ordered;
+use gearpair_study::run::{run_realisations_until, RunStats};
+use gearpair_study::study::lanes_per_batch;
 use gearpair_study::sweep::{wire as sweep_wire, SweepError, SweepRunner, SweepTask, TaskResult};
-use gearpair_study::wire::{outcome_from_bytes, Task};
+use gearpair_study::wire::{outcomes_from_bytes, Task};
 use gearpair_study::{Batch, Runner, StudyError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyList};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 
 /// The first Python exception a runner met.
@@ -52,7 +56,9 @@ fn label(b: &Batch<'_>) -> String {
     format!("case {}", b.case)
 }
 
-/// Sends every batch to `submit(label, [task bytes], cancelled) -> [outcome bytes]`.
+/// Sends every batch to `submit(label, [task bytes], cancelled, sizes) ->
+/// [outcome bytes]`, the batch's seeds in tasks of up to LANES (as
+/// [`gearpair_study::Local`] chunks them), `sizes` the realisations of each task.
 pub struct Submit {
     pub submit: Py<PyAny>,
     pub raised: Raised,
@@ -63,10 +69,25 @@ pub struct Submit {
 /// `submit(label, [task bytes], cancelled)`: the outcome bytes of each
 /// task, in order; the submitter cancels its tasks when `cancelled()`.
 fn call_submit(submit: &Py<PyAny>, label: &str, tasks: &[Vec<u8>], cancel: &Arc<AtomicBool>) -> PyResult<Vec<Vec<u8>>> {
+    call_submit_sized(submit, label, tasks, None, cancel)
+}
+
+/// [`call_submit`], with `sizes` (the work items of each task, for the
+/// progress the submitter reports) passed after `cancelled` when given.
+fn call_submit_sized(
+    submit: &Py<PyAny>,
+    label: &str,
+    tasks: &[Vec<u8>],
+    sizes: Option<&[usize]>,
+    cancel: &Arc<AtomicBool>,
+) -> PyResult<Vec<Vec<u8>>> {
     Python::attach(|py| {
         let list = PyList::new(py, tasks.iter().map(|t| PyBytes::new(py, t)))?;
         let cancelled = Py::new(py, Cancelled(Arc::clone(cancel)))?;
-        let got = submit.call1(py, (label, list, cancelled))?;
+        let got = match sizes {
+            Some(sizes) => submit.call1(py, (label, list, cancelled, sizes.to_vec()))?,
+            None => submit.call1(py, (label, list, cancelled))?,
+        };
         let mut out = Vec::with_capacity(tasks.len());
         for item in got.bind(py).try_iter()? {
             let item = item?;
@@ -81,13 +102,27 @@ fn call_submit(submit: &Py<PyAny>, label: &str, tasks: &[Vec<u8>], cancel: &Arc<
 
 impl Runner for Submit {
     fn run(&self, b: &Batch<'_>) -> Result<Vec<RunStats>, StudyError> {
-        let tasks: Vec<Vec<u8>> = b
-            .seeds
+        let chunks: Vec<&[u32]> = b.seeds.chunks(lanes_per_batch(b.seeds.len())).collect();
+        let tasks: Vec<Vec<u8>> = chunks
             .iter()
-            .map(|&seed| Task { params: ParamSet { params: b.model.params.clone(), seed }, spec: b.spec.clone() }.to_bytes())
+            .map(|seeds| Task { params: b.model.params.clone(), seeds: seeds.to_vec(), spec: b.spec.clone() }.to_bytes())
             .collect();
-        let outcomes = call_submit(&self.submit, &label(b), &tasks, &self.cancel).map_err(|e| self.raised.stop_study(e))?;
-        outcomes.iter().map(|o| outcome_from_bytes(o)?.map_err(|(message, user)| StudyError::Worker { message, user })).collect()
+        let sizes: Vec<usize> = chunks.iter().map(|c| c.len()).collect();
+        let results =
+            call_submit_sized(&self.submit, &label(b), &tasks, Some(&sizes), &self.cancel).map_err(|e| self.raised.stop_study(e))?;
+        let mut out = Vec::with_capacity(b.seeds.len());
+        for (bytes, seeds) in results.iter().zip(&chunks) {
+            let outcomes = outcomes_from_bytes(bytes)?;
+            let n = outcomes.len();
+            for o in outcomes {
+                out.push(o.map_err(|(message, user)| StudyError::Worker { message, user })?);
+            }
+            if n != seeds.len() {
+                let message = format!("a worker returned {n} outcomes for a task of {} realisations", seeds.len());
+                return Err(StudyError::Worker { message, user: false });
+            }
+        }
+        Ok(out)
     }
 }
 
@@ -110,8 +145,9 @@ impl SweepRunner for SubmitSweep<'_> {
     }
 }
 
-/// Runs every batch on rayon's pool and calls `progress(label, done, total)`
-/// after each realisation.
+/// Runs every batch on rayon's pool in batches of lanes, as
+/// [`gearpair_study::Local`] does, and calls `progress(label, done, total)`
+/// after each batch of lanes: counts that increase, ending at the total.
 pub struct LocalReporting {
     pub progress: Py<PyAny>,
     pub raised: Raised,
@@ -119,22 +155,25 @@ pub struct LocalReporting {
 
 impl Runner for LocalReporting {
     fn run(&self, b: &Batch<'_>) -> Result<Vec<RunStats>, StudyError> {
-        let done = AtomicUsize::new(0);
+        let done = Ordered::default();
         let (label, total) = (label(b), b.seeds.len());
-        b.seeds
-            .par_iter()
-            .map(|&seed| {
-                let r = run_realisation_until(b.model, seed, b.spec, b.cancel)?;
-                // Counted with the GIL held, so that the calls see 1, 2, ...
-                // in order (a count taken before attaching could overtake
-                // another thread's, and a bar would see it go back).
-                Python::attach(|py| {
-                    let n = done.fetch_add(1, Ordering::SeqCst) + 1;
-                    self.progress.call1(py, (&label, n, total)).map(drop)
-                })
-                .map_err(|e| self.raised.stop_study(e))?;
-                Ok(r)
+        // Err: a Python exception, which stops the other batches; a
+        // realisation's error stays in its place, so that the first in seed
+        // order is the one returned, as Local returns it.
+        let outcomes: Vec<Vec<Result<RunStats, StudyError>>> = b
+            .seeds
+            .par_chunks(lanes_per_batch(total))
+            .map(|seeds| {
+                let out = run_realisations_until(b.model, seeds, b.spec, BatchPath::Vector, b.cancel);
+                if out.iter().all(Result::is_ok) {
+                    // Counted and reported (the GIL taken) in one critical
+                    // section, so that the calls see the counts in order.
+                    done.add(seeds.len(), |n| Python::attach(|py| self.progress.call1(py, (&label, n, total)).map(drop)))
+                        .map_err(|e| self.raised.stop_study(e))?;
+                }
+                Ok(out)
             })
-            .collect()
+            .collect::<Result<_, StudyError>>()?;
+        outcomes.into_iter().flatten().collect()
     }
 }

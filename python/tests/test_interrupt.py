@@ -1,5 +1,5 @@
 """Ctrl-C stops every long call: SIGINT to a process in the middle of
-``simulate``, ``study``, ``sweep`` or ``diagnose`` (locally, and ``study``/``sweep`` on a
+``simulate``, ``study`` (with and without a progress callable), ``sweep`` or ``diagnose`` (locally, and ``study``/``sweep`` on a
 LocalCluster client) raises KeyboardInterrupt there within 0.5 s of the
 signal, also when the call is the process's first gearpair call, and
 leaves no output folder behind.
@@ -28,6 +28,9 @@ CALLS = {
     "simulate": "gearpair.simulate(120.0, 1e-2, outputs=['mesh.dte'])",
     "study": "gearpair.study(cases=['A'], realisations=48, min_realisations=48, step_study=False, calibration=False, "
     "ablation=False, te_sigma_scan=[], progress=False, out=OUT, client=CLIENT)",
+    # The default progress=True takes the same path as a callable: batches reported as they finish.
+    "study-progress": "gearpair.study(cases=['A'], realisations=48, min_realisations=48, step_study=False, calibration=False, "
+    "ablation=False, te_sigma_scan=[], progress=lambda *a: None, out=OUT, client=CLIENT)",
     "sweep": "gearpair.sweep(points=128, realisations=2, progress=False, out=OUT, client=CLIENT)",
     "diagnose": "gearpair.diagnose('te.pitch_sigma', [0.0, 1e-6, 2e-6, 5e-6, 2e-5], realisations=199, progress=False, out=OUT)",
 }

@@ -1,10 +1,12 @@
 """gearpair.study gives the command line's figures bitwise; on a Dask
-LocalCluster (two worker processes) it gives bitwise the local result, also
-when a worker is killed mid-run; bad settings raise ValueError with the
-command line's message."""
+LocalCluster (two worker processes) it gives bitwise the local result, its
+tasks carrying batches of lanes of realisations, also when a worker is
+killed mid-run; the progress counts realisations, batch by batch; bad
+settings raise ValueError with the command line's message."""
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 
 import numpy as np
@@ -14,6 +16,9 @@ import gearpair
 
 from conftest import assert_same, bits, run_killing_a_worker
 
+# Realisations run together in vector lanes (gearpair::core::batch::LANES).
+LANES = 4
+
 # The golden study of tests/golden/README.md, through both front ends.
 SETTINGS = dict(realisations=3, min_realisations=2, duration=0.2, nperseg=2048, step_study=False, te_sigma_scan=[2.0])
 CLI_ARGS = ["study", "--realisations", "3", "--min-realisations", "2", "--duration", "0.2", "--nperseg", "2048",
@@ -21,12 +26,28 @@ CLI_ARGS = ["study", "--realisations", "3", "--min-realisations", "2", "--durati
 # Realisations of SETTINGS: A 3 (2, then 1), B 1, C 3, D = A, the scan 2;
 # then A and C (3 each) at the calibrated te.sigma and with each of the two
 # other friction directions.
-TASKS = 3 + 1 + 3 + 2 + 3 * (3 + 3)
+REALISATIONS = 3 + 1 + 3 + 2 + 3 * (3 + 3)
 
 
 @pytest.fixture(scope="module")
 def local():
     return gearpair.study(progress=False, **SETTINGS)
+
+
+@pytest.fixture
+def submitted(monkeypatch):
+    """The (label, tasks, sizes) of every call of the Dask submitter."""
+    from gearpair._dask import Submitter
+
+    calls = []
+    call = Submitter.__call__
+
+    def recorded(self, label, tasks, cancelled=lambda: False, sizes=None):
+        calls.append((label, len(tasks), None if sizes is None else list(sizes)))
+        return call(self, label, tasks, cancelled, sizes)
+
+    monkeypatch.setattr(Submitter, "__call__", recorded)
+    return calls
 
 
 @pytest.fixture(scope="module")
@@ -78,7 +99,7 @@ def test_the_local_study_is_bitwise_the_clis_results(cli, local, tmp_path):
         assert bits(local["cases"][name]["psd"][k]) == bits(cols[:, j]), h
 
 
-def test_the_study_on_a_local_cluster_is_bitwise_the_local_run(client, local):
+def test_the_study_on_a_local_cluster_is_bitwise_the_local_run(client, local, submitted):
     from distributed import get_task_stream
 
     workers = set(client.scheduler_info()["workers"])
@@ -87,8 +108,42 @@ def test_the_study_on_a_local_cluster_is_bitwise_the_local_run(client, local):
         got = gearpair.study(client=client, progress=False, **SETTINGS)
     assert_same(got, local)
     ran = [t for t in ts.data if t["key"].startswith("run_task")]
-    assert len(ran) == TASKS, "one task per realisation, none twice"
+    assert len(ran) == sum(n for _, n, _ in submitted), "every task once"
+    assert sum(sum(sizes) for _, _, sizes in submitted) == REALISATIONS, "every realisation once"
     assert {t["worker"] for t in ran} == workers, "both workers ran realisations"
+
+
+# Enough realisations in one batch that tasks of LANES leave no rayon thread
+# of up to 8 idle (gearpair_study::study::lanes_per_batch).
+MANY = dict(cases=["C"], realisations=32, min_realisations=32, duration=0.02, discard=0.01, nperseg=256,
+            step_study=False, te_sigma_scan=[], calibration=False, ablation=False)  # fmt: skip
+
+
+def test_dask_tasks_carry_batches_of_lanes_bitwise_the_local_run(client, submitted):
+    local = gearpair.study(progress=False, **MANY)
+    seen = []
+    got = gearpair.study(client=client, progress=lambda *a: seen.append(a), **MANY)
+    assert_same(got, local)
+    [(label, tasks, sizes)] = submitted
+    assert (label, sum(sizes), len(sizes)) == ("case C", 32, tasks)
+    if (os.cpu_count() or 1) <= 8:
+        assert sizes == [LANES] * 8, sizes
+    # The progress counts realisations, task by task.
+    assert [d for _, d, _ in seen] == sorted({d for _, d, _ in seen}) and seen[-1] == ("case C", 32, 32), seen
+    assert len(seen) == tasks and {t for _, _, t in seen} == {32}
+
+
+def test_the_local_progress_counts_realisations_batch_by_batch():
+    local = gearpair.study(progress=False, **MANY)
+    seen = []
+    got = gearpair.study(progress=lambda *a: seen.append(a), **MANY)
+    assert_same(got, local)
+    done = [d for _, d, _ in seen]
+    steps = [b - a for a, b in zip([0, *done], done)]
+    assert all(0 < s <= LANES for s in steps) and done[-1] == 32, seen
+    assert {(label, total) for label, _, total in seen} == {("case C", 32)}
+    if (os.cpu_count() or 1) <= 8:
+        assert steps == [LANES] * 8, seen
 
 
 def test_a_worker_killed_mid_run_leaves_the_result_unchanged():
@@ -107,10 +162,10 @@ def test_progress_is_reported_for_every_realisation(client):
     settings = dict(cases=["A"], realisations=2, min_realisations=2, duration=0.05, nperseg=256, step_study=False,
                     te_sigma_scan=[])  # fmt: skip
     gearpair.study(client=client, progress=lambda *a: seen.append(a), **settings)
-    assert seen == [("case A", 1, 2), ("case A", 2, 2)]
+    assert seen[-1] == ("case A", 2, 2) and len(seen) in (1, 2), seen
     local = []
     gearpair.study(progress=lambda *a: local.append(a), **settings)
-    assert sorted(local) == seen
+    assert local == seen
 
 
 def cli_study_error(cli, *args):
@@ -152,11 +207,11 @@ def test_the_variants_are_left_out_as_the_clis_no_calibration_and_no_ablation():
     settings = dict(cases=["A", "B", "C"], realisations=2, min_realisations=2, duration=0.05, nperseg=256,
                     step_study=False, te_sigma_scan=[])  # fmt: skip
     seen = []
-    got = gearpair.study(progress=lambda label, done, total: seen.append(label), calibration=False, **settings)
+    got = gearpair.study(progress=lambda *a: seen.append(a), calibration=False, **settings)
     assert got["calibrated"] is None and not got["settings"]["calibration"]
     assert [v["set"] for v in got["friction_ablation"]] == ["friction.direction=2", "friction.direction=3"]
     none = gearpair.study(progress=False, calibration=False, ablation=False, **settings)
     assert none["calibrated"] is None and none["friction_ablation"] == []
     assert_same(none["cases"], got["cases"])
     # A 2, B 1, C 2, then A and C of each other friction direction.
-    assert len(seen) == 2 + 1 + 2 + 2 * (2 + 2), seen
+    assert sum(total for _, done, total in seen if done == total) == 2 + 1 + 2 + 2 * (2 + 2), seen

@@ -8,10 +8,11 @@
 //! another version is refused rather than read wrongly.
 
 use gearpair::codec::{LeReader, LeWriter, Short};
-use gearpair::core::registry::{self, Var};
-use gearpair::core::ParamSet;
+use gearpair::core::registry::{self, Key, Var};
+use gearpair::core::{ParamSet, Params};
 
-pub(crate) const FORMAT: u32 = 1;
+/// 2: a study's task carries a batch of seeds, its result an outcome for each.
+pub(crate) const FORMAT: u32 = 2;
 const VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// Bytes that are not a task or a result of this version.
@@ -141,28 +142,56 @@ impl<'a> Reader<'a> {
     }
 }
 
-fn params() -> impl Iterator<Item = &'static Var> {
-    registry::parameters()
+/// The registry's parameters, the seed among them or not (a study's task
+/// carries its seeds apart).
+fn params(with_seed: bool) -> impl Iterator<Item = &'static Var> {
+    registry::parameters().filter(move |v| with_seed || v.key != Key::Seed)
 }
 
 /// Writes the registry's parameter values of `p` (the seed among them).
 pub(crate) fn write_params(w: &mut Writer, p: &ParamSet) {
-    w.u32(params().count() as u32);
-    for v in params() {
-        w.f64(v.param_value(p).unwrap_or(f64::NAN));
-    }
+    write_vars(w, p, true);
 }
 
 /// Reads what [`write_params`] wrote, each parameter checked against its
 /// kind and bounds.
 pub(crate) fn read_params(r: &mut Reader<'_>) -> Result<ParamSet, WireError> {
+    read_vars(r, true)
+}
+
+/// Writes the registry's parameter values of `p` but the seed.
+pub(crate) fn write_model_params(w: &mut Writer, p: &Params) {
+    write_vars(w, &ParamSet { params: p.clone(), ..ParamSet::DEFAULT }, false);
+}
+
+/// Reads what [`write_model_params`] wrote, each parameter checked against
+/// its kind and bounds.
+pub(crate) fn read_model_params(r: &mut Reader<'_>) -> Result<Params, WireError> {
+    Ok(read_vars(r, false)?.params)
+}
+
+/// Reads a seed, checked against the registry's bounds of `seed`.
+pub(crate) fn read_seed(r: &mut Reader<'_>) -> Result<u32, WireError> {
+    let seed = r.u32()?;
+    Key::Seed.var().check(f64::from(seed))?;
+    Ok(seed)
+}
+
+fn write_vars(w: &mut Writer, p: &ParamSet, with_seed: bool) {
+    w.u32(params(with_seed).count() as u32);
+    for v in params(with_seed) {
+        w.f64(v.param_value(p).unwrap_or(f64::NAN));
+    }
+}
+
+fn read_vars(r: &mut Reader<'_>, with_seed: bool) -> Result<ParamSet, WireError> {
     let n = r.u32()? as usize;
-    let expected = params().count();
+    let expected = params(with_seed).count();
     if n != expected {
         return Err(WireError::ParamCount { found: n, expected });
     }
     let mut p = ParamSet::DEFAULT;
-    for v in params() {
+    for v in params(with_seed) {
         v.set_param(&mut p, r.f64()?)?;
     }
     Ok(p)
@@ -172,10 +201,17 @@ pub(crate) fn read_params(r: &mut Reader<'_>) -> Result<ParamSet, WireError> {
 /// it, or 1, whether the error is the user's, and its message.
 pub(crate) fn write_outcome<T>(tag: &[u8; 4], o: Result<&T, (String, bool)>, write: impl FnOnce(&mut Writer, &T)) -> Vec<u8> {
     let mut w = Writer::new(tag);
+    write_outcome_fields(&mut w, o, write);
+    w.into_bytes()
+}
+
+/// The fields of an outcome, after the header ([`write_outcome`]); a batch's
+/// result writes one after another.
+pub(crate) fn write_outcome_fields<T>(w: &mut Writer, o: Result<&T, (String, bool)>, write: impl FnOnce(&mut Writer, &T)) {
     match o {
         Ok(x) => {
             w.u8(0);
-            write(&mut w, x);
+            write(w, x);
         }
         Err((message, user)) => {
             w.u8(1);
@@ -183,7 +219,6 @@ pub(crate) fn write_outcome<T>(tag: &[u8; 4], o: Result<&T, (String, bool)>, wri
             w.str(&message);
         }
     }
-    w.into_bytes()
 }
 
 /// An outcome from [`write_outcome`], its result read by `read`.
@@ -194,14 +229,22 @@ pub(crate) fn read_outcome<T>(
     read: impl FnOnce(&mut Reader<'_>) -> Result<T, WireError>,
 ) -> Result<Result<T, (String, bool)>, WireError> {
     let mut r = Reader::new(b, tag, what)?;
-    let out = match r.u8()? {
-        0 => Ok(read(&mut r)?),
-        1 => {
-            let user = r.u8()? != 0;
-            Err((r.str()?, user))
-        }
-        _ => return Err(WireError::Value { what, detail: "an outcome that is neither a result nor an error" }),
-    };
+    let out = read_outcome_fields(&mut r, read)?;
     r.end()?;
     Ok(out)
+}
+
+/// The fields of an outcome as [`write_outcome_fields`] wrote them.
+pub(crate) fn read_outcome_fields<T>(
+    r: &mut Reader<'_>,
+    read: impl FnOnce(&mut Reader<'_>) -> Result<T, WireError>,
+) -> Result<Result<T, (String, bool)>, WireError> {
+    match r.u8()? {
+        0 => Ok(Ok(read(r)?)),
+        1 => {
+            let user = r.u8()? != 0;
+            Ok(Err((r.str()?, user)))
+        }
+        _ => Err(WireError::Value { what: r.what, detail: "an outcome that is neither a result nor an error" }),
+    }
 }

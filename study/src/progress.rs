@@ -32,8 +32,13 @@ pub struct Ordered {
 impl Ordered {
     /// One more done: `report` gets the new count.
     pub fn tick<R>(&self, report: impl FnOnce(usize) -> R) -> R {
+        self.add(1, report)
+    }
+
+    /// `k` more done (a batch of them): `report` gets the new count.
+    pub fn add<R>(&self, k: usize, report: impl FnOnce(usize) -> R) -> R {
         let mut n = self.done.lock().unwrap_or_else(PoisonError::into_inner);
-        *n += 1;
+        *n += k;
         report(*n)
     }
 }
@@ -156,5 +161,12 @@ mod tests {
         let seen = Mutex::new(Vec::new());
         (0..2000).into_par_iter().for_each(|_| count.tick(|n| seen.lock().unwrap().push(n)));
         assert_eq!(seen.into_inner().unwrap(), (1..=2000).collect::<Vec<_>>());
+        // In batches of 1 to 4: increasing, ending at the total.
+        let count = Ordered::default();
+        let seen = Mutex::new(Vec::new());
+        (0..2000).into_par_iter().for_each(|i| count.add(i % 4 + 1, |n| seen.lock().unwrap().push(n)));
+        let seen = seen.into_inner().unwrap();
+        assert!(seen.windows(2).all(|w| w[0] < w[1]), "{seen:?}");
+        assert_eq!(seen.last(), Some(&(0..2000).map(|i| i % 4 + 1).sum()));
     }
 }

@@ -166,7 +166,7 @@ impl Runner for Local {
 
 /// Realisations per batch of lanes for `n` realisations: [`LANES`], or
 /// fewer where full batches would leave a thread of rayon's pool idle.
-pub(crate) fn lanes_per_batch(n: usize) -> usize {
+pub fn lanes_per_batch(n: usize) -> usize {
     n.div_ceil(rayon::current_num_threads()).clamp(1, LANES)
 }
 

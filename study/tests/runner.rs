@@ -1,6 +1,6 @@
 //! A study or a sweep whose work runs elsewhere is bitwise the local one: a
-//! runner that sends every realisation or sweep task through bytes (`wire`,
-//! what the Python package's Dask runner does) and finishes them in reverse
+//! runner that sends the realisations (two a task) or the sweep's tasks
+//! through bytes (`wire`, what the Python package's Dask runner does) and finishes them in reverse
 //! order gives the same figures as the local rayon runner, with each seed
 //! once.
 
@@ -10,12 +10,12 @@ use gearpair_study::sweep::{
     run_sweep, run_sweep_on, sweep_base_params, Direction, LocalSweep, SweepError, SweepPlan, SweepResult, SweepRunner, SweepSpec,
     SweepTask, TaskResult,
 };
-use gearpair_study::wire::{outcome_from_bytes, run_task_bytes, Task};
+use gearpair_study::wire::{outcomes_from_bytes, run_task_bytes, Task};
 use gearpair_study::{config, run_study, run_study_on, Batch, Case, Naming, Runner, StudyConfig, StudyError, StudyResult, StudySettings};
 use std::sync::Mutex;
 
-/// Runs each realisation from its task bytes, last seed first, and keeps
-/// every batch's seeds.
+/// Runs the realisations from task bytes, two seeds a task, the last task
+/// first, and keeps every batch's seeds.
 struct ViaBytes {
     batches: Mutex<Vec<Vec<u32>>>,
 }
@@ -23,13 +23,14 @@ struct ViaBytes {
 impl Runner for ViaBytes {
     fn run(&self, b: &Batch<'_>) -> Result<Vec<RunStats>, StudyError> {
         self.batches.lock().unwrap().push(b.seeds.clone());
-        let mut out: Vec<Option<RunStats>> = vec![None; b.seeds.len()];
-        for (i, &seed) in b.seeds.iter().enumerate().rev() {
-            let task = Task { params: gearpair::core::ParamSet { params: b.model.params.clone(), seed }, spec: b.spec.clone() };
-            let outcome = outcome_from_bytes(&run_task_bytes(&task.to_bytes()))?;
-            out[i] = Some(outcome.map_err(|(message, user)| StudyError::Worker { message, user })?);
+        let mut out: Vec<Vec<RunStats>> = vec![Vec::new(); b.seeds.len().div_ceil(2)];
+        for (i, seeds) in b.seeds.chunks(2).enumerate().rev() {
+            let task = Task { params: b.model.params.clone(), seeds: seeds.to_vec(), spec: b.spec.clone() };
+            for outcome in outcomes_from_bytes(&run_task_bytes(&task.to_bytes()))? {
+                out[i].push(outcome.map_err(|(message, user)| StudyError::Worker { message, user })?);
+            }
         }
-        Ok(out.into_iter().map(|s| s.expect("every slot filled")).collect())
+        Ok(out.into_iter().flatten().collect())
     }
 }
 
