@@ -3,7 +3,9 @@
 1. gearpair.simulate against the same run written on the core in Rust
    (bench/simulate_native.rs), 0.1 s at the default output interval,
    interleaved rounds, the fastest run of each: the binding's overhead.
-2. The study's realisations per second: locally (rayon, every core) and on
+2. The study's realisations per second: locally (rayon, every core; with
+   progress=False and with a progress callable, the path of the default
+   progress bar) and on
    a dask.distributed LocalCluster with 1 and with 2 worker processes (one
    thread each): the scaling from 1 to 2 workers. Likewise an independent
    speed sweep (tasks per second, one task per speed and realisation),
@@ -76,7 +78,7 @@ def main():
 
     def throughput(label, **kw):
         t0 = time.perf_counter()
-        res = gearpair.study(**STUDY, **kw)
+        res = gearpair.study(**{**STUDY, **kw})
         wall = time.perf_counter() - t0
         case = res["cases"]["C"]
         assert case["realisations"] == R
@@ -92,6 +94,8 @@ def main():
         if k.startswith("ensemble_"):
             rec(f"core_{k}", x)
     local = throughput("local")
+    reported = throughput("local_progress", progress=lambda label, done, total: None)
+    assert reported["cases"]["C"]["sigma"].tobytes() == local["cases"]["C"]["sigma"].tobytes(), "bitwise with progress"
     rec("study_discard_s", local["settings"]["discard"])
     rec("study_record_s", STUDY["duration"])
     rec("study_realisations", R)
@@ -177,6 +181,9 @@ def main():
         ("gearpair.simulate, 0.1 s, every output every 10 us", f"{1e3 * f['simulate_python_s_best']:.2f} ms",
          f"native Rust loop {1e3 * f['simulate_native_s_best']:.2f} ms", f"overhead {f['simulate_overhead_pct']:+.1f} % (target within 5 %)"),
         ("study, local (rayon, all cores)", f"{f['study_local_realisations_per_s']:.2f} realisations/s", "", ""),
+        ("study, local with a progress callable", f"{f['study_local_progress_realisations_per_s']:.2f} realisations/s",
+         f"progress=False {f['study_local_realisations_per_s']:.2f}",
+         f"x{f['study_local_progress_realisations_per_s'] / f['study_local_realisations_per_s']:.2f}"),
         ("study, LocalCluster 1 worker", f"{f['study_dask1_realisations_per_s']:.2f} realisations/s", "", ""),
         ("study, LocalCluster 2 workers", f"{f['study_dask2_realisations_per_s']:.2f} realisations/s",
          f"x{f['study_dask2_realisations_per_s'] / f['study_dask1_realisations_per_s']:.2f} vs 1 worker (target >= 1.7x)",
