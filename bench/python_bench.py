@@ -63,9 +63,9 @@ def main():
             t0 = time.perf_counter()
             r = gearpair.simulate(DURATION, INTERVAL, params={"seed": SEED}, inputs={"T_load": T_LOAD})
             py.append(time.perf_counter() - t0)
-    assert len(r["time"]) == round(DURATION / INTERVAL) + 1 and len(r) == len(gearpair.outputs()) + 1
+    assert len(r["time"]) == round(DURATION / INTERVAL) + 1 and len(r.dtype.names) == len(gearpair.outputs()) + 1
     rec("simulate_rows", len(r["time"]))
-    rec("simulate_columns", len(r))
+    rec("simulate_columns", len(r.dtype.names))
     rec("simulate_native_s_best", min(native))
     rec("simulate_python_s_best", min(py))
     rec("simulate_overhead_pct", 100.0 * (min(py) / min(native) - 1.0))
