@@ -145,8 +145,12 @@ def test_a_study_reports_batches_that_each_count_from_one():
     seen = []
     gearpair.study(cases="C", **{**SMALL_STUDY, "progress": lambda *a: seen.append(a)})
     assert seen and all(label == "case C" for label, _, _ in seen)
-    starts = [i for i, (_, done, _) in enumerate(seen) if done == 1]
-    assert starts[0] == 0
-    for a, b in zip(starts, starts[1:] + [len(seen)]):  # each batch counts 1..total and ends at its total
-        batch = seen[a:b]
-        assert [d for _, d, _ in batch] == list(range(1, len(batch) + 1)) and batch[-1][1] == batch[-1][2]
+    # A new batch starts after a report at its total; each counts up from 0
+    # by batches of lanes (up to 4 realisations at a time) to its total.
+    starts = [i for i in range(len(seen)) if i == 0 or seen[i - 1][1] == seen[i - 1][2]]
+    assert len(starts) > 1, seen
+    for a, b in zip(starts, starts[1:] + [len(seen)]):
+        done = [d for _, d, _ in seen[a:b]]
+        steps = [y - x for x, y in zip([0, *done], done)]
+        assert all(0 < s <= 4 for s in steps) and done[-1] == seen[b - 1][2], seen[a:b]
+        assert {t for _, _, t in seen[a:b]} == {seen[b - 1][2]}, seen[a:b]
