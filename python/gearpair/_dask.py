@@ -1,8 +1,10 @@
 """The study's realisations and the sweep's tasks as ``dask.distributed`` tasks.
 
 ``gearpair.study(client=...)`` hands each batch of realisations to a
-``Submitter``: one task per realisation (``run_task`` on the task bytes the
-study made), results gathered in the order of the batch.
+``Submitter`` as tasks of up to four realisations each (``run_task`` on the
+task bytes the study made; the worker runs them together in vector lanes,
+each bitwise its run alone), results gathered in the order of the batch;
+the progress counts realisations, as the local study's does.
 ``gearpair.dataset(client=...)`` runs one task per partition (``run_all``),
 each writing its own Parquet file. ``gearpair.sweep(client=...)`` hands it
 every task of the sweep at once (a directed leg or an independent speed of
@@ -21,15 +23,16 @@ from . import _native
 
 
 def run_task(task: bytes) -> bytes:
-    """Runs one realisation, or a batch of sweep tasks, from its task bytes (on a Dask worker)."""
+    """Runs a study's task (up to four realisations) or a sweep's (one task or a batch) from its bytes (on a Dask worker)."""
     return _native.run_task(task)
 
 
 class Submitter:
     """submit(label, tasks, cancelled) -> outcomes for ``gearpair._native.study``
     and ``gearpair._native.sweep``; `progress` is None or a callable
-    progress(label, done, total), called for each task a Dask task carries
-    (``_native.tasks_in``: a sweep's batch carries several) as it finishes."""
+    progress(label, done, total), called for each realisation of a study or
+    task of a sweep a Dask task carries (``_native.tasks_in``: up to four)
+    as it finishes."""
 
     def __init__(self, client, progress=None):
         from distributed import Client

@@ -17,9 +17,10 @@
 //!   cycle, as `gearpair static-te`;
 //! - `dataset_cell(...)`: one cell of `gearpair.dataset`'s grid, checked,
 //!   and its records (signals, indicators) for a list of seeds (dataset.rs);
-//! - `run_task(bytes) -> bytes`: one realisation, or a batch of a sweep's
-//!   tasks, what a Dask worker runs; `tasks_in(bytes) -> int`: how many
-//!   tasks such bytes carry (what the submitter's progress counts).
+//! - `run_task(bytes) -> bytes`: a study's task (up to four realisations,
+//!   in vector lanes) or a sweep's (one task, or a batch of them), what a
+//!   Dask worker runs; `tasks_in(bytes) -> int`: how many realisations or
+//!   sweep tasks such bytes carry (what the submitter's progress counts).
 //!
 //! The settings are checked by the study crate (StudySettings,
 //! SweepSettings), as the command line's flags are; its messages name them
@@ -330,11 +331,13 @@ fn study_config(params: Option<&Bound<'_, PyAny>>, settings: StudySettings) -> R
 /// `--set` does.
 ///
 /// progress: True shows a progress bar; a callable is called as
-/// progress(label, done, total) after each realisation.
-/// submit: a callable submit(label, [task bytes], cancelled) -> [outcome
-/// bytes] that runs the realisations elsewhere (and stops when
+/// progress(label, done, total) after each batch of lanes (up to four
+/// realisations run together), done counting realisations.
+/// submit: a callable submit(label, [task bytes], cancelled) ->
+/// [outcome bytes] that runs the realisations elsewhere (and stops when
 /// `cancelled()`, set by Ctrl-C) (gearpair.study(client=...) passes
-/// Dask's); each task is run by run_task. out: a folder for the command
+/// Dask's); each task carries up to four realisations (`tasks_in`: how
+/// many) and is run by run_task. out: a folder for the command
 /// line's report (report.md, results.json, psd.csv; the figures are drawn
 /// by the command line only).
 ///
@@ -497,11 +500,12 @@ fn diagnose<'py>(
     Ok(dict)
 }
 
-/// Runs one realisation of a study, or a batch of a sweep's tasks (the
-/// realisations of one chain, side by side in vector lanes), from its task
-/// bytes (made by `study` or `sweep` for its submitter) and returns its
-/// outcome as bytes: its statistics (a batch's: each task's), or its
-/// error's message. What a Dask worker runs; the GIL is released.
+/// Runs a study's task (its realisations, in vector lanes), or a sweep's
+/// task or batch of tasks (the realisations of one chain, side by side in
+/// vector lanes), from its task bytes (made by `study` or `sweep` for its
+/// submitter) and returns its outcome as bytes: each realisation's or
+/// task's statistics or its error's message, in order. What a Dask worker
+/// runs; the GIL is released.
 #[pyfunction]
 fn run_task<'py>(py: Python<'py>, task: &[u8]) -> Bound<'py, PyBytes> {
     let task = task.to_vec();
@@ -509,12 +513,12 @@ fn run_task<'py>(py: Python<'py>, task: &[u8]) -> Bound<'py, PyBytes> {
     PyBytes::new(py, &outcome)
 }
 
-/// The number of tasks the task bytes `task` carry: a sweep batch's count,
-/// 1 for a realisation (or bytes that are neither). What the submitter's
-/// progress counts.
+/// The work the task bytes `task` carry: a study task's realisations, a
+/// sweep batch's tasks, 1 for one sweep task (or bytes that are neither).
+/// What the submitter's progress counts.
 #[pyfunction]
 fn tasks_in(task: &[u8]) -> usize {
-    gearpair_study::sweep::wire::tasks_in(task)
+    gearpair_study::wire::tasks_in(task)
 }
 
 /// "; did you mean 'x'?" for the candidate nearest `name`, or "" (the
