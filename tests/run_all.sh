@@ -19,6 +19,10 @@ cargo fmt --all --check
 step "cargo clippy (every crate and target, warnings are errors)"
 cargo clippy --locked --workspace --all-targets -- -D warnings
 
+step "cargo doc (every library, private items too; a broken link is an error)"
+# Links to private items resolve in these docs, which document them.
+RUSTDOCFLAGS="-D warnings -A rustdoc::private_intra_doc_links" cargo doc --locked --workspace --no-deps --document-private-items --lib
+
 step "cargo build (release) and cargo test"
 cargo build --release --locked --workspace --all-targets
 cargo test --locked --workspace

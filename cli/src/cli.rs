@@ -3,6 +3,10 @@
 //! from the settings tables ([`TableArgs`]); docs/cli.md is generated from
 //! [`Cli`]'s clap command (cli/tests/cli_docs.rs).
 
+// The flags' doc comments are their help texts, where "[s]" is a unit:
+// escaped for rustdoc, the backslashes would show in `--help`.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 use crate::args::TableArgs;
 use clap::{Args, Parser, Subcommand};
 use gearpair::core::registry::{self, Causality, Var};

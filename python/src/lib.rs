@@ -1,3 +1,7 @@
+// The #[pyfunction]s' doc comments are their Python docstrings, where
+// "[s]" is a unit: escaped for rustdoc, the backslashes would show in help().
+#![allow(rustdoc::broken_intra_doc_links)]
+
 //! `gearpair._native`: the Python package's native module over the
 //! physics core and the study crate (python/gearpair/__init__.py is the
 //! package; docs/python.md the user docs).

@@ -322,7 +322,7 @@ fn grid_steps_lanes_body<V: F4>(
 }
 
 /// [`super::integrator::rk4_frozen`] of every lane: one classical RK4 step
-/// of size `h[l]` from (t[l], y[l]) on the smooth piece `frames[l]`.
+/// of size `h[l]` from (t\[l\], y\[l\]) on the smooth piece `frames[l]`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // the hot path, as rk4_frozen's
 fn rk4_frozen_lanes<V: F4>(

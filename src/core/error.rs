@@ -79,7 +79,7 @@ pub enum ParamError {
     #[error(transparent)]
     Fault(#[from] FaultError),
     #[error(
-        "no load torque balances T_in = {} N m at {} rpm: the quasi-static equilibrium was not found at {failed} of {positions} pinion positions (Newton's largest residual {residual:.3e} m/s^2 or rad/s^2). At a light load the mesh damping's response to the TE's rate opens the mesh (for the paper's pair below some 30 N m), and a drive torque that is not positive drives the back flank. Raise T_in, or give the load torque where the command takes one (--t-load, t_load)",
+        "no load torque balances T_in = {} N m at {} rpm: the quasi-static equilibrium was not found at {failed} of {positions} pinion positions (at most a quarter may be missed) (Newton's largest residual {residual:.3e} m/s^2 or rad/s^2). At a light load the mesh damping's response to the TE's rate opens the mesh (for the paper's pair below some 30 N m), and a drive torque that is not positive drives the back flank. Raise T_in, or give the load torque where the command takes one (--t-load, t_load)",
         Num(*.t_in),
         Num(*.omega_p * 30.0 / std::f64::consts::PI)
     )]

@@ -86,7 +86,7 @@ pub struct Var {
     pub derivative: Option<fn(&Outputs) -> f64>,
 }
 
-/// Placeholder overwritten by [`registry!`].
+/// Placeholder overwritten by `registry!`.
 const KEY_UNSET: Key = Key::TIn;
 
 const fn input(

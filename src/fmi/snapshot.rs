@@ -36,7 +36,7 @@ impl Settings {
 }
 
 /// An FMU state (fmi2FMUstate): the settings and, once initialized, the run.
-/// The instance owns every FMU state it hands out ([`Instance::states`]).
+/// The instance owns every FMU state it hands out (`Instance::states`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Snapshot {
     pub settings: Settings,

@@ -1,12 +1,12 @@
 //! The settings of the study and the sweep, typed once: the counterpart of
-//! the variables' registry (`gearpair::core::registry`). A [`settings!`]
+//! the variables' registry (`gearpair::core::registry`). A `settings!`
 //! table declares, one row per setting, the field of the unchecked
 //! settings ([`crate::StudySettings`], [`crate::sweep::SweepSettings`]),
 //! its default, its key, its command-line flag (the Python keyword is the
 //! field's name), unit, allowed values and a one-line doc. From the rows
 //! come clap's arguments (gearpair-cli), the Python keyword parsing and the
 //! `.pyi` stub (python/), the names in messages ([`Naming`]), the defaults
-//! and the tables of docs/settings.md ([`markdown`]).
+//! and the tables of docs/settings.md (`markdown`).
 //!
 //! A setting that may be left unset is an `Option` (its row says what unset
 //! means); the checks that make the run's settings out of the unchecked
@@ -279,12 +279,15 @@ macro_rules! settings {
     ) => {
         $(#[$meta])*
         #[derive(Clone, Debug, PartialEq)]
+        // The rows' docs are the help texts too, where "[s]" is a unit.
+        #[allow(rustdoc::broken_intra_doc_links)]
         pub struct $name {
             $( #[doc = $doc] pub $field: $ty, )+
         }
 
         #[doc = concat!("One setting of [`", stringify!($name), "`].")]
         #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        #[allow(rustdoc::broken_intra_doc_links)] // as the struct's
         pub enum $key {
             $( #[doc = $doc] $variant, )+
         }

@@ -47,20 +47,20 @@ pub struct RunSpec {
     pub t_in: f64,
     /// Load torque on the gear T_load [N m]; NaN: [`balanced_load_torque`].
     pub t_load: f64,
-    /// Start-up transient left out [s].
+    /// Start-up transient left out \[s\].
     pub t_discard: f64,
-    /// Length of the record kept after the transient [s].
+    /// Length of the record kept after the transient \[s\].
     pub t_record: f64,
-    /// Output interval [s] (advance_to on this grid).
+    /// Output interval \[s\] (advance_to on this grid).
     pub dt_sample: f64,
-    /// Welch segment length [samples], a power of two.
+    /// Welch segment length \[samples\], a power of two.
     pub nperseg: usize,
-    /// Length of the time history kept for the figures [s].
+    /// Length of the time history kept for the figures \[s\].
     pub t_snippet: f64,
 }
 
 impl RunSpec {
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     pub fn fs(&self) -> f64 {
         1.0 / self.dt_sample
     }
@@ -78,9 +78,9 @@ pub fn study_inputs(p: &Params, t_in: f64) -> Result<Inputs, ParamError> {
     Ok(Inputs { t_in, t_load, omega_in: p.omega0 })
 }
 
-/// Mean pinion angular acceleration [rad/s^2] over `window` [s] after the
-/// transient `t_discard` [s] with the inputs `u`: the least-squares slope
-/// of omega_p sampled every `dt` [s]. Stops when `cancel` is set.
+/// Mean pinion angular acceleration [rad/s^2] over `window` \[s\] after the
+/// transient `t_discard` \[s\] with the inputs `u`: the least-squares slope
+/// of omega_p sampled every `dt` \[s\]. Stops when `cancel` is set.
 pub fn mean_spin_up(
     model: &Arc<Model>,
     seed: u32,
@@ -109,7 +109,7 @@ pub fn mean_spin_up(
 /// The load torque [N m] that keeps the pair at its initial speed on average
 /// in the dynamic run of `model` (realisation `seed`): [`balanced_load_torque`]
 /// (quasi-static) corrected twice by dT_load = J_e alpha_p r_bg / r_bp, with
-/// alpha_p from [`mean_spin_up`] over `window` [s] and J_e = I_p + I_g (r_bp / r_bg)^2
+/// alpha_p from [`mean_spin_up`] over `window` \[s\] and J_e = I_p + I_g (r_bp / r_bg)^2
 /// the inertia of the rigid rotation referred to the pinion. Returns (static, corrected).
 /// Stops when `cancel` is set.
 pub fn dynamic_load_torque(
@@ -134,14 +134,14 @@ pub fn dynamic_load_torque(
 /// The time history kept from one realisation for the figures.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Snippet {
-    /// Time [s].
+    /// Time \[s\].
     pub t: Vec<f64>,
     /// The accelerations of [`CHANNELS`].
     pub acc: [Vec<f64>; 6],
-    /// Pinion y displacement [m] and velocity [m/s].
+    /// Pinion y displacement \[m\] and velocity [m/s].
     pub y_p: Vec<f64>,
     pub vy_p: Vec<f64>,
-    /// Dynamic transmission error [m] and its rate [m/s].
+    /// Dynamic transmission error \[m\] and its rate [m/s].
     pub dte: Vec<f64>,
     pub dte_rate: Vec<f64>,
 }
@@ -152,11 +152,11 @@ pub struct RunStats {
     /// Seed used.
     pub seed: u32,
     /// Standard deviation of each channel over the record, from the point
-    /// samples (units of [`CHANNEL_UNITS`]).
+    /// samples (units of [`channel_unit`]).
     pub sigma: [f64; 6],
     /// Welch PSD of each channel, from the interval means of the accelerations.
     pub psd: Vec<Psd>,
-    /// Mean and standard deviation of the mesh frequency over the record [Hz].
+    /// Mean and standard deviation of the mesh frequency over the record \[Hz\].
     pub f_mesh_mean: f64,
     pub f_mesh_std: f64,
     /// Largest |omega_p - omega_0| over the record [rad/s].
@@ -343,7 +343,7 @@ impl Record {
     }
 
     /// Time of sample i on the sample grid, computed from the index (no
-    /// accumulated round-off) [s].
+    /// accumulated round-off) \[s\].
     fn time(&self, i: usize) -> f64 {
         self.t0 + (i + 1) as f64 * self.dt
     }

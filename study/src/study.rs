@@ -18,7 +18,7 @@ use std::time::Instant;
 /// Realisations per scale in the sensitivity scan of case A (at most).
 const SCAN_REALISATIONS: usize = 4;
 
-/// Window and sample interval of the dynamic load-torque balance [s].
+/// Window and sample interval of the dynamic load-torque balance \[s\].
 const LOAD_BALANCE_WINDOW: f64 = 0.2;
 const LOAD_BALANCE_DT: f64 = 1e-4;
 
@@ -36,12 +36,12 @@ pub struct CaseResult {
     pub seeds: Vec<u32>,
     /// Standard deviation of each channel: mean over realisations with CI.
     pub sigma: Vec<Estimate>,
-    /// Per-realisation standard deviations, [realisation][channel].
+    /// Per-realisation standard deviations, \[realisation\]\[channel\].
     pub sigma_samples: Vec<[f64; 6]>,
     /// PSD of each channel, averaged over realisations.
     pub psd: Vec<Psd>,
     pub f_mesh_mean: f64,
-    /// Mean over realisations of the within-run standard deviation of f_mesh [Hz].
+    /// Mean over realisations of the within-run standard deviation of f_mesh \[Hz\].
     pub f_mesh_std: f64,
     /// Largest speed excursion over all realisations [rad/s].
     pub omega_drift: f64,
@@ -52,7 +52,7 @@ pub struct CaseResult {
     pub snippet: Snippet,
     /// Did the target precision get reached?
     pub converged: bool,
-    /// Wall time [s].
+    /// Wall time \[s\].
     pub wall: f64,
 }
 
@@ -67,16 +67,16 @@ pub struct StudyResult {
     pub model: Arc<Model>,
     pub cases: Vec<CaseResult>,
     pub natural_frequencies: [f64; 6],
-    /// Slowest decay rate [1/s] and its mode's damped frequency [Hz].
+    /// Slowest decay rate [1/s] and its mode's damped frequency \[Hz\].
     pub slowest_decay: (f64, f64),
     /// Load torque used [N m].
     pub t_load: f64,
     /// The quasi-static balance torque it was corrected from [N m].
     pub t_load_static: f64,
-    /// Mesh frequency at the initial speed [Hz].
+    /// Mesh frequency at the initial speed \[Hz\].
     pub f_mesh_nominal: f64,
     pub step: Option<StepStudy>,
-    /// Case A's sigmas for larger random TE: (te.sigma [m], sigma per channel).
+    /// Case A's sigmas for larger random TE: (te.sigma \[m\], sigma per channel).
     pub te_sigma_scan: Vec<(f64, Vec<Estimate>)>,
     /// Cases A and C at the te.sigma that gives Table 4's rise of pinion y.
     pub calibrated: Option<Variant>,
@@ -97,8 +97,8 @@ pub struct Variant {
 }
 
 /// The linear law sigma_A^2 = sigma_B^2 (1 + c sigma_e^2) through cases `a`
-/// and `b` run at te.sigma = `te_sigma` [m] (pinion y): (c [1/m^2], the
-/// sigma_e [m] at which sigma_A / sigma_B would be `target`). None when A
+/// and `b` run at te.sigma = `te_sigma` \[m\] (pinion y): (c [1/m^2], the
+/// sigma_e \[m\] at which sigma_A / sigma_B would be `target`). None when A
 /// does not rise above B.
 pub fn te_sigma_for_ratio(a: &CaseResult, b: &CaseResult, te_sigma: f64, target: f64) -> Option<(f64, f64)> {
     let r = a.sigma[1].mean / b.sigma[1].mean;

@@ -1,6 +1,6 @@
 //! The condition indicators of a gear, each a function of a
 //! time-synchronous average a (N samples of one revolution,
-//! [`super::tsa`]) or of a signal made from it ([`super::orders`]). With
+//! [`super::tsa()`]) or of a signal made from it ([`super::orders`]). With
 //! x_bar the mean of the N samples x_i, the central moments are
 //! m_p(x) = (1/N) sum_i (x_i - x_bar)^p. The formulas, their sources and
 //! what each is for are in docs/diagnosis.md.

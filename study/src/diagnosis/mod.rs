@@ -1,5 +1,5 @@
 //! Gear diagnosis on the model's records: the time-synchronous average of a
-//! signal over a wheel's revolution from its shaft angle ([`tsa`]), the
+//! signal over a wheel's revolution from its shaft angle ([`tsa()`]), the
 //! regular, residual, difference and band-pass mesh signals made from it
 //! ([`orders`]), the condition indicators RMS, crest factor, kurtosis, FM0,
 //! FM4, NA4, NB4, M6A, M8A and SER ([`indicators`]), and the statistics that

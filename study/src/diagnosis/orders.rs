@@ -1,6 +1,6 @@
 //! The signals made from a time-synchronous average by keeping or removing
 //! shaft orders in its spectrum (the average's DFT bin k is the shaft
-//! order k, [`super::tsa`]). A wheel of z teeth meshes at the orders m z
+//! order k, [`super::tsa()`]). A wheel of z teeth meshes at the orders m z
 //! (m = 1, 2, .. below the Nyquist order N/2: the mesh harmonics); its first
 //! sidebands are the orders m z +- 1. The definitions follow Zakrajsek,
 //! Townsend and Decker 1993 (NASA TM-105950) and Lebold, McClintic,

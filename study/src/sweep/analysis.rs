@@ -75,7 +75,7 @@ pub struct CurveAnalysis {
     pub points: usize,
     /// The peak of each figure of [`PEAKS`], with the figure's index.
     pub peaks: Vec<(usize, Peak)>,
-    /// The speeds where drive-flank contact is lost (lost or on the back flank) [rpm], ascending.
+    /// The speeds where drive-flank contact is lost (lost or on the back flank) \[rpm\], ascending.
     pub loss_rpm: Vec<f64>,
     /// The largest share of samples without drive-flank contact ([`max_contact_loss`]).
     pub max_contact_loss: f64,
@@ -92,7 +92,7 @@ pub struct SweepAnalysis {
     pub curves: Vec<CurveAnalysis>,
     /// The hysteresis bands; None unless both directions ran.
     pub bands: Option<Vec<Band>>,
-    /// The pinion speed at which the mesh frequency is the held pair's mesh mode [rpm].
+    /// The pinion speed at which the mesh frequency is the held pair's mesh mode \[rpm\].
     pub n_mode: f64,
     /// The superharmonic resonance of the up curve (else the first), with
     /// that curve's leg; None without a curve.
@@ -144,7 +144,7 @@ pub const SUPERHARMONIC_WINDOW: (f64, f64) = (0.35, 0.65);
 /// The largest value of one figure along a curve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Peak {
-    /// Pinion speed [rpm].
+    /// Pinion speed \[rpm\].
     pub n_rpm: f64,
     /// ISO's resonance ratio N = n / n_E1 [-].
     pub ratio: f64,
@@ -167,10 +167,10 @@ pub fn max_contact_loss(c: &Curve) -> f64 {
 /// sweep, in the order the sweep visited them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Jump {
-    /// From and to which speed [rpm].
+    /// From and to which speed \[rpm\].
     pub from_rpm: f64,
     pub to_rpm: f64,
-    /// DTE RMS before and after [m].
+    /// DTE RMS before and after \[m\].
     pub before: f64,
     pub after: f64,
 }
@@ -178,7 +178,7 @@ pub struct Jump {
 /// A band of speeds over which the up and down sweeps separate.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Band {
-    /// Lowest and highest separated speed [rpm].
+    /// Lowest and highest separated speed \[rpm\].
     pub lo_rpm: f64,
     pub hi_rpm: f64,
     /// Number of separated speeds.
@@ -279,14 +279,14 @@ pub fn bands(res: &SweepResult) -> Vec<Band> {
 /// the mesh mode at about half its speed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Superharmonic {
-    /// Speed of the largest 2 f_m line in [`SUPERHARMONIC_WINDOW`] [rpm] and
+    /// Speed of the largest 2 f_m line in [`SUPERHARMONIC_WINDOW`] \[rpm\] and
     /// its fraction of the mesh mode's speed [-].
     pub n_rpm: f64,
     pub of_mode: f64,
-    /// The 2 f_m line there and at the window's lower edge [m].
+    /// The 2 f_m line there and at the window's lower edge \[m\].
     pub line_2: f64,
     pub line_2_edge: f64,
-    /// DTE RMS there [m].
+    /// DTE RMS there \[m\].
     pub dte_rms: f64,
     /// Whether the largest 2 f_m line is inside the window (a peak), not at its edge.
     pub interior: bool,
@@ -366,10 +366,10 @@ pub struct OnsetEstimate {
     pub k_single: f64,
     pub k_double: f64,
     pub variation: f64,
-    /// Mean quasi-static compression [m] and the amplitude of its fundamental [m].
+    /// Mean quasi-static compression \[m\] and the amplitude of its fundamental \[m\].
     pub delta_mean: f64,
     pub a_stiffness: f64,
-    /// The TE harmonic's amplitude E [m].
+    /// The TE harmonic's amplitude E \[m\].
     pub a_te: f64,
     /// N at which |X| reaches delta_mean: the stiffness variation alone, and
     /// with the TE harmonic (None: not below N = 1).

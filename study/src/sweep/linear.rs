@@ -15,7 +15,7 @@ const THETA_P: usize = 2;
 /// The modes of a held pair.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Modes {
-    /// Undamped natural frequencies [Hz], ascending (a rigid rotation, if
+    /// Undamped natural frequencies \[Hz\], ascending (a rigid rotation, if
     /// free, is the 0 Hz first one).
     pub freq: [f64; 6],
     /// Share of each mode's strain energy that sits in the mesh spring,
@@ -47,23 +47,23 @@ impl Modes {
         Modes { freq, mesh_share, slowest_decay: slowest_decay(l) }
     }
 
-    /// The mesh mode: the one whose strain energy is most in the mesh [Hz].
+    /// The mesh mode: the one whose strain energy is most in the mesh \[Hz\].
     pub fn mesh_mode(&self) -> f64 {
         let i = (0..6).max_by(|&a, &b| self.mesh_share[a].total_cmp(&self.mesh_share[b])).unwrap_or(5);
         self.freq[i]
     }
 
-    /// Highest natural frequency [Hz].
+    /// Highest natural frequency \[Hz\].
     pub fn highest(&self) -> f64 {
         self.freq[5]
     }
 
-    /// RK4's linear stability limit 2 sqrt(2) / omega_max [s].
+    /// RK4's linear stability limit 2 sqrt(2) / omega_max \[s\].
     pub fn rk4_limit(&self) -> f64 {
         RK4_STABILITY_LIMIT / (2.0 * PI * self.highest())
     }
 
-    /// Time for the slowest mode to decay to 1e-3, ln(1000) / rate [s].
+    /// Time for the slowest mode to decay to 1e-3, ln(1000) / rate \[s\].
     pub fn settling_time(&self) -> f64 {
         1000f64.ln() / self.slowest_decay
     }
@@ -75,7 +75,7 @@ fn dte_gradient(model: &Model) -> SVector<f64, 6> {
     SVector::from([s, c, model.geo.pinion.r_b, -s, -c, -model.geo.gear.r_b])
 }
 
-/// Undamped frequencies [Hz] (ascending) and each mode's mesh energy share.
+/// Undamped frequencies \[Hz\] (ascending) and each mode's mesh energy share.
 fn undamped(l: &Linearised, model: &Model) -> ([f64; 6], [f64; 6]) {
     let m = l.mass;
     let a = SMatrix::<f64, 6, 6>::from_fn(|i, j| l.k[(i, j)] / (m[i] * m[j]).sqrt());

@@ -65,7 +65,7 @@ pub fn rad_per_s(n_rpm: f64) -> f64 {
 /// Settings of a sweep.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepSpec {
-    /// Lowest and highest pinion speed [rpm].
+    /// Lowest and highest pinion speed \[rpm\].
     pub from_rpm: f64,
     pub to_rpm: f64,
     /// Number of speeds.
@@ -75,7 +75,7 @@ pub struct SweepSpec {
     /// Mesh cycles recorded per speed.
     pub cycles: usize,
     /// Settling time per speed, and the length of each ramp between speeds
-    /// [s]; None: [`auto_settle`].
+    /// \[s\]; None: [`auto_settle`].
     pub settle: Option<f64>,
     /// Realisations of a random case (a deterministic one runs once).
     pub realisations: usize,
@@ -109,7 +109,7 @@ impl Default for SweepSpec {
 }
 
 impl SweepSpec {
-    /// The speeds [rpm], ascending.
+    /// The speeds \[rpm\], ascending.
     pub fn speeds(&self) -> Vec<f64> {
         let (a, b) = (self.from_rpm, self.to_rpm);
         let last = (self.points - 1).max(1) as f64;
@@ -336,13 +336,13 @@ fn check_params(spec: &SweepSpec, p: &Params, modes: &Modes) -> Result<(), Sweep
     Ok(())
 }
 
-/// The settling time per speed [s]: the one `spec` sets, or [`auto_settle`].
+/// The settling time per speed \[s\]: the one `spec` sets, or [`auto_settle`].
 pub fn settle_of(spec: &SweepSpec, held: &Modes) -> f64 {
     spec.settle.unwrap_or_else(|| auto_settle(held))
 }
 
 /// The settling time of a sweep's speeds: the slowest damped mode of the
-/// held pair to 1e-3, rounded up to 10 ms [s].
+/// held pair to 1e-3, rounded up to 10 ms \[s\].
 pub fn auto_settle(modes: &Modes) -> f64 {
     (modes.settling_time() / 0.01).ceil() * 0.01
 }
@@ -350,9 +350,9 @@ pub fn auto_settle(modes: &Modes) -> f64 {
 /// One speed of a curve: its figures over the realisations.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointResult {
-    /// Pinion speed set [rpm].
+    /// Pinion speed set \[rpm\].
     pub n_rpm: f64,
-    /// Mesh frequency at that speed z_p n / 60 [Hz].
+    /// Mesh frequency at that speed z_p n / 60 \[Hz\].
     pub f_mesh: f64,
     /// Each figure of [`point::METRICS`], in SI units: mean over the
     /// realisations with its 95 % confidence interval.
@@ -379,7 +379,7 @@ pub struct SweepResult {
     pub spec: SweepSpec,
     /// The parameters swept (init.omega is that of the first speed).
     pub params: Params,
-    /// Settling time used per speed (and the length of each ramp) [s].
+    /// Settling time used per speed (and the length of each ramp) \[s\].
     pub settle: f64,
     /// ISO 6336-1's resonance speed and ranges at the drive torque.
     pub iso: IsoResonance,
@@ -394,7 +394,7 @@ pub struct SweepResult {
     pub curves: Vec<Curve>,
     /// RK4 grid steps taken, over every run.
     pub grid_steps: u64,
-    /// Wall time [s].
+    /// Wall time \[s\].
     pub wall: f64,
 }
 

@@ -35,7 +35,7 @@ pub struct SweepTask {
     /// realisation's seed.
     pub params: ParamSet,
     pub leg: Leg,
-    /// Speeds in the order visited [rpm], and the balanced load torque at each [N m].
+    /// Speeds in the order visited \[rpm\], and the balanced load torque at each [N m].
     pub speeds: Vec<f64>,
     pub t_load: Vec<f64>,
     /// Drive torque T_in [N m].
@@ -44,7 +44,7 @@ pub struct SweepTask {
     pub cycles: usize,
     /// Grid steps of settling per speed (and of each ramp).
     pub settle_steps: u64,
-    /// Static mesh force T_in / r_bp [N], the dynamic factor's reference.
+    /// Static mesh force T_in / r_bp \[N\], the dynamic factor's reference.
     pub f_static: f64,
 }
 
@@ -439,9 +439,9 @@ pub struct SweepPlan {
     pub base: Arc<Model>,
     /// Modes of the pair as the sweep holds it.
     pub held: Modes,
-    /// Settling time per speed (and the length of each ramp) [s].
+    /// Settling time per speed (and the length of each ramp) \[s\].
     pub settle: f64,
-    /// Speeds, ascending [rpm], and the balanced load torque at each [N m].
+    /// Speeds, ascending \[rpm\], and the balanced load torque at each [N m].
     pub speeds: Vec<f64>,
     pub t_load: Vec<f64>,
     /// Seeds run (one for a deterministic case).

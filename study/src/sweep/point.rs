@@ -11,9 +11,9 @@ use gearpair::core::{Outputs, SimError, Simulation};
 /// rad/s^2, speeds in rad/s, shares and factors dimensionless.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointStats {
-    /// RMS of the DTE fluctuation about its mean [m].
+    /// RMS of the DTE fluctuation about its mean \[m\].
     pub dte_rms: f64,
-    /// Peak-to-peak of the DTE [m].
+    /// Peak-to-peak of the DTE \[m\].
     pub dte_pp: f64,
     /// Dynamic factor: largest total normal mesh force over the static
     /// F_0 = T_in / r_bp [-].
@@ -26,7 +26,7 @@ pub struct PointStats {
     pub contact_loss: f64,
     /// Share of the samples with back-flank contact [-].
     pub back_flank: f64,
-    /// Amplitude of the DTE's line at the mesh frequency f_m and at 2 f_m [m],
+    /// Amplitude of the DTE's line at the mesh frequency f_m and at 2 f_m \[m\],
     /// from the projection on the mesh phase z_p theta_p.
     pub line_1: f64,
     pub line_2: f64,
@@ -231,7 +231,7 @@ impl Accumulator {
 
 /// Records `steps` grid steps of `sim` from its current grid point, the
 /// outputs after each, and reduces them; `f_static` is the static mesh
-/// force T_in / r_bp [N]. Err: the run diverged (the simulation keeps the
+/// force T_in / r_bp \[N\]. Err: the run diverged (the simulation keeps the
 /// state before the failing step). `cancel` is polled every [`POLL_STEPS`] steps.
 pub fn record(sim: &mut Simulation, steps: u64, f_static: f64, cancel: &dyn Cancel) -> Result<PointStats, Halt> {
     let h = sim.model().params.h;

@@ -22,12 +22,12 @@ use gearpair::core::{Model, ParamError, Params};
 pub struct LongRelief {
     /// The parameters with the relief set.
     pub params: Params,
-    /// Design load W_d = T_in / r_bp [N].
+    /// Design load W_d = T_in / r_bp \[N\].
     pub w_d: f64,
-    /// C_a of the pinion and of the gear [m].
+    /// C_a of the pinion and of the gear \[m\].
     pub c_a_pinion: f64,
     pub c_a_gear: f64,
-    /// L_Ca of both, the double-contact zone (eps_alpha - 1) p_b [m].
+    /// L_Ca of both, the double-contact zone (eps_alpha - 1) p_b \[m\].
     pub l_a: f64,
 }
 
