@@ -50,7 +50,7 @@ for ((r = 0; r < REPS; r++)); do
         { cat "$OUT/$who-$part.err" >&2; exit 1; }
       read -r wall user sys <"$OUT/time"
       WALL[$part.$who]=$(python3 -c "print(min(${WALL[$part.$who]}, $wall))")
-      CPU[$part.$who]=$(python3 -c "print(min(${CPU[$part.$who]}, $user + $sys))")
+      CPU[$part.$who]=$(python3 -c "print(round(min(${CPU[$part.$who]}, $user + $sys), 2))")
     done
   done
 done
