@@ -42,6 +42,11 @@ class Submitter:
         self.client = client
         self.progress = progress
 
+    def threads(self):
+        """The worker threads of the cluster now (at least 1): the study and
+        the sweep cut their batches into enough Dask tasks to keep them busy."""
+        return max(1, sum(self.client.nthreads().values()))
+
     def __call__(self, label, tasks, cancelled=lambda: False):
         """Runs `tasks` on the cluster and returns their outcomes in order;
         every 0.05 s it asks `cancelled()` (set by Ctrl-C in the calling

@@ -383,10 +383,11 @@ fn study<'py>(
         }
     };
     let command = command.unwrap_or_else(|| "gearpair.study(...) (Python)".to_string());
+    let threads = submit.as_ref().map_or(Ok(1), |s| runner::threads_of(py, s))?;
     let (res, raised): (Result<StudyResult, _>, Raised) = interruptible(py, move |stop| match (submit, callback) {
         (Some(submit), _) => {
             cfg.progress = false;
-            let r = Submit { submit, raised: Raised::default(), cancel: Arc::clone(stop) };
+            let r = Submit { submit, raised: Raised::default(), cancel: Arc::clone(stop), threads };
             let res = run_study_until(cfg, &r, &**stop);
             (res, r.raised)
         }

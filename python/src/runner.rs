@@ -16,7 +16,7 @@ use crate::interrupt::Cancelled;
 use gearpair::core::batch::BatchPath;
 use gearpair_study::progress::Ordered;
 use gearpair_study::run::{run_realisations_until, RunStats};
-use gearpair_study::study::lanes_per_batch;
+use gearpair_study::study::{lanes_for, lanes_per_batch};
 use gearpair_study::sweep::{wire as sweep_wire, SweepError, SweepRunner, SweepTask, TaskResult};
 use gearpair_study::wire::{outcomes_from_bytes, Task};
 use gearpair_study::{Batch, Runner, StudyError};
@@ -65,6 +65,20 @@ pub struct Submit {
     pub raised: Raised,
     /// The call's cancellation hook, polled by the submitter as `cancelled()`.
     pub cancel: Arc<AtomicBool>,
+    /// The threads the submitter runs tasks on ([`threads_of`]).
+    pub threads: usize,
+}
+
+/// The threads `submit` runs its tasks on, `submit.threads()` (the Dask
+/// submitter's: its cluster's worker threads), so that a batch is cut into
+/// enough tasks to keep them all busy; rayon's threads here for a
+/// submitter without the method.
+pub fn threads_of(py: Python<'_>, submit: &Py<PyAny>) -> PyResult<usize> {
+    let s = submit.bind(py);
+    if !s.hasattr("threads")? {
+        return Ok(rayon::current_num_threads());
+    }
+    Ok(s.call_method0("threads")?.extract::<usize>()?.max(1))
 }
 
 /// `submit(label, [task bytes], cancelled)`: the outcome bytes of each
@@ -88,7 +102,7 @@ fn call_submit(submit: &Py<PyAny>, label: &str, tasks: &[Vec<u8>], cancel: &Arc<
 
 impl Runner for Submit {
     fn run(&self, b: &Batch<'_>) -> Result<Vec<RunStats>, StudyError> {
-        let chunks: Vec<&[u32]> = b.seeds.chunks(lanes_per_batch(b.seeds.len())).collect();
+        let chunks: Vec<&[u32]> = b.seeds.chunks(lanes_for(b.seeds.len(), self.threads)).collect();
         let tasks: Vec<Vec<u8>> = chunks
             .iter()
             .map(|seeds| Task { params: b.model.params.clone(), seeds: seeds.to_vec(), spec: b.spec.clone() }.to_bytes())
@@ -117,11 +131,13 @@ pub struct SubmitSweep<'a> {
     pub submit: Py<PyAny>,
     pub raised: &'a Raised,
     pub cancel: Arc<AtomicBool>,
+    /// The threads the submitter runs tasks on ([`threads_of`]).
+    pub threads: usize,
 }
 
 impl SweepRunner for SubmitSweep<'_> {
     fn run(&self, tasks: &[SweepTask]) -> Result<Vec<TaskResult>, SweepError> {
-        let (batches, bytes) = sweep_wire::batch_tasks(tasks);
+        let (batches, bytes) = sweep_wire::batch_tasks(tasks, lanes_for(tasks.len(), self.threads));
         let outcomes = call_submit(&self.submit, "sweep", &bytes, &self.cancel)
             .map_err(|e| SweepError::Worker { message: self.raised.keep(e), user: false })?;
         sweep_wire::batch_results(tasks.len(), &batches, &outcomes)

@@ -50,10 +50,11 @@ fn progress_of(progress: Option<&Bound<'_, PyAny>>) -> Result<Progress, Error> {
 /// raised there is raised again as it was.
 fn run(py: Python<'_>, p: &ParamSet, mut spec: SweepSpec, progress: Progress, submit: Option<Py<PyAny>>) -> PyResult<SweepResult> {
     let raised = Raised::default();
+    let threads = submit.as_ref().map_or(Ok(1), |s| crate::runner::threads_of(py, s))?;
     let res = interruptible(py, |stop| match (submit, progress) {
         (Some(submit), _) => {
             spec.progress = false;
-            let r = SubmitSweep { submit, raised: &raised, cancel: Arc::clone(stop) };
+            let r = SubmitSweep { submit, raised: &raised, cancel: Arc::clone(stop), threads };
             run_sweep_on(&p.params, &spec, &r)
         }
         (None, Progress::Bar(shown)) => {

@@ -133,6 +133,17 @@ def test_dask_tasks_carry_batches_of_lanes_bitwise_the_local_run(client, submitt
     assert seen == [("case C", n, 32) for n in range(1, 33)], seen
 
 
+def test_a_larger_cluster_gets_smaller_tasks_to_keep_its_threads_busy(client, submitted, monkeypatch):
+    from gearpair._dask import Submitter
+
+    assert Submitter(client).threads() == 2
+    monkeypatch.setattr(Submitter, "threads", lambda self: 16)
+    got = gearpair.study(client=client, progress=False, **MANY)
+    assert_same(got, gearpair.study(progress=False, **MANY))
+    # 32 realisations on 16 threads: 16 tasks of 2, not 8 of 4.
+    assert submitted == [("case C", 16, [2] * 16)], submitted
+
+
 def test_the_local_progress_counts_realisations_batch_by_batch():
     local = gearpair.study(progress=False, **MANY)
     seen = []

@@ -94,6 +94,19 @@ def test_the_sweep_on_a_local_cluster_is_bitwise_the_local_run(client, direction
     assert {t["worker"] for t in ran} == workers, "both workers ran tasks"
 
 
+def test_a_larger_cluster_gets_a_dask_task_per_realisation(client, monkeypatch):
+    from distributed import get_task_stream
+    from gearpair._dask import Submitter
+
+    # Six tasks (two legs of three realisations) on 16 threads: one to a Dask task, not three.
+    monkeypatch.setattr(Submitter, "threads", lambda self: 16)
+    settings = dict(SMALL, direction="both", points=4, realisations=3)
+    with get_task_stream(client) as ts:
+        got = gearpair.sweep(client=client, progress=False, **settings)
+    assert_same(got, gearpair.sweep(progress=False, **settings))
+    assert len([t for t in ts.data if t["key"].startswith("run_task")]) == 6
+
+
 def test_a_worker_killed_mid_sweep_leaves_the_result_unchanged():
     settings = dict(from_rpm=1000.0, to_rpm=2000.0, points=8, cycles=6000, realisations=2, direction="independent")
     ref = gearpair.sweep(progress=False, **settings)

@@ -168,7 +168,14 @@ impl Runner for Local {
 /// Realisations per batch of lanes for `n` realisations: [`LANES`], or
 /// fewer where full batches would leave a thread of rayon's pool idle.
 pub fn lanes_per_batch(n: usize) -> usize {
-    n.div_ceil(rayon::current_num_threads()).clamp(1, LANES)
+    lanes_for(n, rayon::current_num_threads())
+}
+
+/// Realisations per batch of lanes for `n` realisations on `threads`
+/// threads (rayon's pool here, a Dask cluster's workers): [`LANES`], or
+/// fewer where full batches would leave a thread idle.
+pub fn lanes_for(n: usize, threads: usize) -> usize {
+    n.div_ceil(threads.max(1)).clamp(1, LANES)
 }
 
 /// The worst relative CI half-width over the channels.

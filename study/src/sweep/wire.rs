@@ -207,10 +207,10 @@ fn run_batch(tasks: &[SweepTask]) -> Vec<Result<TaskResult, SweepError>> {
 }
 
 /// The sweep's tasks in the batches a worker runs ([`batches`]: the
-/// realisations of each chain, up to [`LANES`] to a batch), and each batch
-/// as bytes.
-pub fn batch_tasks(tasks: &[SweepTask]) -> (Vec<Vec<usize>>, Vec<Vec<u8>>) {
-    let batches = batches(tasks, LANES);
+/// realisations of each chain, up to `lanes` (at most [`LANES`]) to a
+/// batch), and each batch as bytes.
+pub fn batch_tasks(tasks: &[SweepTask], lanes: usize) -> (Vec<Vec<usize>>, Vec<Vec<u8>>) {
+    let batches = batches(tasks, lanes);
     let bytes = batches.iter().map(|b| batch_to_bytes(&b.iter().map(|&i| &tasks[i]).collect::<Vec<_>>())).collect();
     (batches, bytes)
 }
@@ -290,7 +290,7 @@ mod tests {
         let mut bad = tasks[0].clone();
         bad.params.params.h = 1e-3;
         tasks.push(bad);
-        let (batches, bytes) = batch_tasks(&tasks);
+        let (batches, bytes) = batch_tasks(&tasks, LANES);
         assert_eq!(batches, vec![vec![0, 1], vec![2, 3], vec![4]], "each chain's realisations in one batch");
         assert_eq!(bytes.iter().map(|b| tasks_in(b)).collect::<Vec<_>>(), [2, 2, 1]);
         assert_eq!(tasks_in(&tasks[0].to_bytes()), 1);
