@@ -72,6 +72,11 @@ impl BatchPath {
         BatchPath::ALL.iter().find(|(p, _)| *p == self).map_or("vector", |(_, n)| n)
     }
 
+    /// The names of every path, for messages: "vector, portable, scalar".
+    pub fn names() -> String {
+        BatchPath::ALL.map(|(_, n)| n).join(", ")
+    }
+
     /// The path named `name` (see [`BatchPath::ALL`]); None for another name.
     pub fn parse(name: &str) -> Option<BatchPath> {
         BatchPath::ALL.iter().find(|(_, n)| *n == name).map(|(p, _)| *p)

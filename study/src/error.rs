@@ -105,7 +105,7 @@ pub enum SettingsError {
     ScanBounds { name: &'static str, multiple: f64, source: ParamError },
     #[error("{name} {value}: at most {max} speeds in one sweep")]
     TooManyPoints { name: &'static str, value: usize, max: usize },
-    #[error("the environment variable {name}={value:?} names no batch path: set it to one of {} or leave it unset for vector (every path gives the same bytes)", crate::lanes::names())]
+    #[error("the environment variable {name}={value:?} names no batch path: set it to one of {} or leave it unset for vector (every path gives the same bytes)", gearpair::core::batch::BatchPath::names())]
     BatchPath { name: &'static str, value: String },
 }
 

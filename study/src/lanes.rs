@@ -31,11 +31,6 @@ pub fn path() -> Result<BatchPath, SettingsError> {
     }
 }
 
-/// The names [`path`] takes, for messages: "vector, portable, scalar".
-pub fn names() -> String {
-    BatchPath::ALL.map(|(_, n)| n).join(", ")
-}
-
 /// The path of a batch of `n` realisations on `path`: a lone realisation
 /// takes the scalar path (it would leave three lanes idle).
 pub fn for_batch(path: BatchPath, n: usize) -> BatchPath {
@@ -57,6 +52,6 @@ mod tests {
             assert_eq!(p.name(), n);
         }
         assert_eq!(BatchPath::parse("avx2"), None);
-        assert_eq!(names(), "vector, portable, scalar");
+        assert_eq!(BatchPath::names(), "vector, portable, scalar");
     }
 }
