@@ -130,10 +130,15 @@ fn bad_faults_are_refused_with_exit_code_2() {
 
 /// `gearpair simulate` from a start without static equilibrium (a reverse
 /// torque that opens the mesh into its backlash) runs on, as the FMU does,
-/// and says so on stderr; from the paper's torque it says nothing.
+/// and says so on stderr; from the paper's torque it says nothing. The load
+/// torque is given: no load torque balances a reverse drive.
 #[test]
 fn simulate_warns_when_the_start_is_no_equilibrium() {
     let o = gearpair(&["simulate", "--duration", "0.001", "--interval", "1e-4", "--t-in=-100", "--outputs", "mesh.dte"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no load torque balances T_in = -100 N m"));
+    let reverse = ["simulate", "--duration", "0.001", "--interval", "1e-4", "--t-in=-100", "--t-load", "0", "--outputs", "mesh.dte"];
+    let o = gearpair(&reverse);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("warning: no static equilibrium at the start") && err.contains("Newton's last iterate"), "{err}");

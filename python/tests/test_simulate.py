@@ -253,12 +253,15 @@ def test_a_run_that_diverges_is_a_runtime_error():
 def test_a_start_without_equilibrium_warns_and_runs_on(cli, tmp_path):
     """A reverse drive torque opens the mesh into its backlash: Newton finds
     no static equilibrium, and simulate (like the FMU and the command line)
-    runs on from its last iterate with a RuntimeWarning, bitwise the CLI's."""
+    runs on from its last iterate with a RuntimeWarning, bitwise the CLI's.
+    The load torque is given: no load torque balances a reverse drive."""
+    with pytest.raises(ValueError, match="no load torque balances T_in = -100 N m"):
+        gearpair.simulate(0.001, 1e-4, inputs={"T_in": -100.0}, outputs="mesh.dte")
     with pytest.warns(RuntimeWarning, match="no static equilibrium at the start.*Newton's last iterate"):
-        py = gearpair.simulate(0.001, 1e-4, inputs={"T_in": -100.0}, outputs="mesh.dte")
+        py = gearpair.simulate(0.001, 1e-4, inputs={"T_in": -100.0, "T_load": 0.0}, outputs="mesh.dte")
     out = tmp_path / "rev.csv"
-    subprocess.run([str(cli), "simulate", "--duration", "0.001", "--interval", "1e-4", "--t-in=-100", "--outputs", "mesh.dte",
-                    "--out", str(out)], check=True, capture_output=True)
+    subprocess.run([str(cli), "simulate", "--duration", "0.001", "--interval", "1e-4", "--t-in=-100", "--t-load", "0",
+                    "--outputs", "mesh.dte", "--out", str(out)], check=True, capture_output=True)
     ref = read_csv(out)
     assert bits(py["mesh.dte"]) == bits(np.array([float(c) for c in ref["mesh.dte"]]))
     import warnings
