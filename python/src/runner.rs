@@ -13,7 +13,6 @@
 //! the study returns, as it was.
 
 use crate::interrupt::Cancelled;
-use gearpair::core::batch::BatchPath;
 use gearpair_study::progress::Ordered;
 use gearpair_study::run::{run_realisations_until, RunStats};
 use gearpair_study::study::{lanes_for, lanes_per_batch};
@@ -156,6 +155,7 @@ impl Runner for LocalReporting {
     fn run(&self, b: &Batch<'_>) -> Result<Vec<RunStats>, StudyError> {
         let done = Ordered::default();
         let (label, total) = (label(b), b.seeds.len());
+        let path = gearpair_study::lanes::path()?;
         // Err: a Python exception, which stops the other batches; a
         // realisation's error stays in its place, so that the first in seed
         // order is the one returned, as Local returns it.
@@ -163,7 +163,7 @@ impl Runner for LocalReporting {
             .seeds
             .par_chunks(lanes_per_batch(total))
             .map(|seeds| {
-                let out = run_realisations_until(b.model, seeds, b.spec, BatchPath::Vector, b.cancel);
+                let out = run_realisations_until(b.model, seeds, b.spec, path, b.cancel);
                 if out.iter().all(Result::is_ok) {
                     // Counted and reported (the GIL taken) in one critical
                     // section, so that the calls see the counts in order.

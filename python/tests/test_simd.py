@@ -25,8 +25,9 @@ def each_path(monkeypatch, run):
     return out
 
 
-def test_a_study_is_bitwise_the_same_on_every_path(monkeypatch):
-    got = each_path(monkeypatch, lambda: gearpair.study(progress=False, **STUDY))
+@pytest.mark.parametrize("progress", [False, lambda *a: None], ids=["local", "reporting"])
+def test_a_study_is_bitwise_the_same_on_every_path(monkeypatch, progress):
+    got = each_path(monkeypatch, lambda: gearpair.study(progress=progress, **STUDY))
     for path in PATHS[1:]:
         assert_same(got["vector"], got[path], f"study[{path}]")
 
